@@ -1,0 +1,329 @@
+"""Component kind ``wheelset_contact``: both wheels of a 3-D wheelset on their rails.
+
+Per wheel, the contact table of its profiles (:mod:`locodyn.contact.tables`) is read at the
+wheelset's lateral displacement relative to that wheel's rail (the rail's lateral irregularity
+taken off, so gauge and alignment errors act on each wheel) and its yaw relative to the rail.
+Every contact point of the table (tread, flange) is an elastic Hertz contact whose penetration
+comes from the wheelset's height and roll against the table's rest position and the rail's
+vertical irregularity; its ellipse from the curvatures there; its creep forces from transient
+creep with spin (:mod:`locodyn.contact.wheel_rail`). The forces and moments act on the wheelset
+body; the torque about the axle goes to the drive as an equivalent longitudinal force at the
+nominal radius.
+
+The rail's longitudinal slope under the wheel tilts the normal and moves the contact point
+ahead by r dz/ds, so a wheel rolling over a dip exchanges energy with the vehicle's motion as it
+does on real rails (and the energy balance closes).
+
+Derailment: a wheel whose lateral displacement leaves the table (the flange climbed beyond the
+profile) or that lifts more than the limit off its rail ends the run, naming the wheel and the
+time; the results up to then are kept.
+"""
+
+import math
+
+import numpy as np
+from numba import njit
+
+from ..constants import SIDES
+from ..contact.geometry import CONTACT_QUANTITIES, N_QUANTITIES
+from ..contact.hertz import HertzTable, hertz_from_approach_kernel
+from ..contact.tables import interpolate_contacts, unpack_table
+from ..contact.creep import SETTINGS_SIZE
+from ..contact.wheel_rail import contact_frame, tangential_contact
+from ..mechanics.track_frame import cross, rotation
+from ..track.lookup import RAIL_OFFSET
+from .base import Event, Hybrid, Kind, Output, Parameter, Port, State, Stage, StopRun, columns, kind_columns
+from .rigid_body import M, N_MOTION
+
+SLOTS = 2
+POINTS = 2 * SLOTS
+Q = columns(name for name, _, _ in CONTACT_QUANTITIES)
+PARAMETERS = (
+    Parameter("wheel_radius", "m", "nominal rolling radius (for the drive's equivalent force)"),
+    Parameter("contact_modulus", "Pa", "E* = G/(1 − ν) of wheel and rail steel"),
+    Parameter("shear_modulus", "Pa", "combined shear modulus"),
+    Parameter("poisson_ratio", "1", "Poisson's ratio"),
+    Parameter("relaxation_factor", "1", "relaxation length over √(ab)"),
+    Parameter("damping_time", "s", "Kelvin-Voigt time of the tangential deformation"),
+    Parameter("normal_damping", "s/m", "Hunt-Crossley damping χ of the normal contact"),
+    Parameter("static_friction", "1", "friction coefficient μ0"),
+    Parameter("creep_law", "1", "id of the creep law (locodyn.contact.CREEP_LAWS)"),
+    Parameter("lift_limit", "m", "wheel lift off the rail taken as a derailment"),
+    Parameter("table_start", "m", "first lateral displacement of the contact table"),
+    Parameter("table_end", "m", "last lateral displacement of the contact table"),
+    Parameter("hertz_size", "1", "length of the Hertz table at the start of the data"),
+    Parameter("table_size", "1", "length of the packed contact table after it"),
+) + tuple(Parameter(f"creep_setting_{k}", "1", "creep law settings (contact.creep.creep_settings)")
+          for k in range(SETTINGS_SIZE))
+STATES = (State("creep", "1", 1e-3, "transient creepages ξ_x, ξ_y [1] and spin φ [1/m] per "
+                "wheel and contact point", count=3 * POINTS),)
+PORTS = (
+    Port("motion", "1", "in", "the wheelset body's motion (rigid_body motion port)", count=N_MOTION),
+    Port("track", "1", "in", "the track at the wheelset (rigid_body track port)", count=15),
+    Port("wheel_angular_speed", "rad/s", "in", "angular speed of each wheel about the axle", count=2),
+    Port("force", "N", "add", "into the wheelset body's force", count=3),
+    Port("moment", "N m", "add", "into the wheelset body's moment", count=3),
+    Port("axle_force", "N", "out", "torque of each wheel's contact forces about the axle over the "
+         "nominal radius (forward positive), for the drive", count=2),
+    Port("normal_force", "N", "out", "normal force per wheel and contact point", count=POINTS),
+    Port("longitudinal_force", "N", "out", "creep force along e_x per contact point", count=POINTS),
+    Port("lateral_force", "N", "out", "creep force along the contact plane's lateral axis",
+         count=POINTS),
+    Port("spin_moment", "N m", "out", "spin creep moment about the normal", count=POINTS),
+    Port("creepage_x", "1", "out", "longitudinal creepage", count=POINTS),
+    Port("creepage_y", "1", "out", "lateral creepage", count=POINTS),
+    Port("spin", "1/m", "out", "spin creepage", count=POINTS),
+    Port("semi_axis_a", "m", "out", "semi-axis along the rolling direction", count=POINTS),
+    Port("semi_axis_b", "m", "out", "lateral semi-axis", count=POINTS),
+    Port("position_wheel", "m", "out", "lateral position on the wheel profile", count=POINTS),
+    Port("position_rail", "m", "out", "lateral position on the rail profile", count=POINTS),
+    Port("contact_angle", "rad", "out", "contact angle", count=POINTS),
+    Port("wheel_lateral_force", "N", "out", "Y: lateral force of the rail on each wheel", count=2),
+    Port("wheel_vertical_force", "N", "out", "Q: vertical force of the rail on each wheel", count=2),
+    Port("derailment_quotient", "1", "out", "Y/Q, Y towards the track centre", count=2),
+    Port("track_shift_force", "N", "out", "ΣY of the wheelset"),
+    Port("lateral_displacement", "m", "out", "wheelset lateral displacement relative to the track"),
+    Port("yaw", "rad", "out", "wheelset yaw relative to the track"),
+    Port("curvature", "1/m", "out", "track curvature at the wheelset"),
+    Port("cant", "rad", "out", "track cant angle at the wheelset"),
+    Port("margins", "m", "out", "distance of each wheel from the table's edge and from the lift "
+         "limit (derailment when one reaches 0)", count=4),
+    Port("slip_loss", "W", "add", "power dissipated in creep", optional=True),
+    Port("contact_loss", "W", "add", "power dissipated in the normal contacts' damping", optional=True),
+    Port("elastic_energy", "J", "add", "strain energy of the normal contacts", optional=True),
+)
+P, L, _ = kind_columns(PARAMETERS, PORTS, uses_data=True)
+EVENTS = tuple(Event(f"{what}_{side}", -1, f"{text} ({side} wheel)")
+               for what, text in (("flange_climb", "lateral displacement past the contact table's edge"),
+                                  ("wheel_lift", "wheel lifted off its rail beyond the limit"))
+               for side in SIDES)
+
+
+def pack_hertz(table: HertzTable) -> np.ndarray:
+    """The Hertz table as floats: step, largest ratio, intervals, coefficients."""
+    return np.concatenate([[table.log_ratio_step, table.max_curvature_ratio, table.coefficients.shape[0]],
+                           table.coefficients.ravel()])
+
+
+@njit(cache=True)
+def _hertz(flat):
+    n = int(flat[2])
+    return HertzTable(flat[0], flat[1], flat[3:3 + 12 * n].reshape((n, 3, 4)))
+
+
+@njit(cache=True)
+def _wheel(i, side, y, dydt, s, p, l, x, d, hertz, table, contacts, rest, r):
+    """One wheel's contact points; returns (margin to the table edge, margin to the lift limit)."""
+    m, t = l[i, L.motion], l[i, L.track]
+    sign = 1.0 if side == 0 else -1.0
+    rail = t + RAIL_OFFSET + 4 * side
+    rail_lateral, rail_heading = s[rail], s[rail + 1]
+    rail_height, rail_slope = s[rail + 2], s[rail + 3]
+    lateral = s[m + M.y] - rail_lateral
+    yaw = s[m + M.yaw] - rail_heading
+    speed = s[m + M.frame_speed]
+    interpolate_contacts(table, lateral, 0.0, contacts, rest)
+    roll0, z0 = rest[0], rest[1]
+    radius0 = p[i, P.wheel_radius]
+    height = s[m + M.z]
+    dz = height - radius0 - z0
+    droll = s[m + M.roll] - roll0
+    vx, vy, vz = s[m + M.velocity_x], s[m + M.velocity_y], s[m + M.velocity_z]
+    wheel_spin = s[l[i, L.wheel_angular_speed] + side]
+    ax_, ay_, az_ = r[1], r[4], r[7]  # the axle's direction
+    ox = s[m + M.angular_velocity_x] + wheel_spin * ax_
+    oy = s[m + M.angular_velocity_y] + wheel_spin * ay_
+    oz = s[m + M.angular_velocity_z] + wheel_spin * az_
+    settings = p[i, P.creep_setting_0:P.creep_setting_0 + SETTINGS_SIZE]
+    fsum_x = fsum_y = fsum_z = 0.0
+    msum_x = msum_y = msum_z = 0.0
+    axle_torque = 0.0
+    lowest_gap = math.inf
+    for k in range(SLOTS):
+        point = side * SLOTS + k
+        c = contacts[side, k]
+        state = x[i] + 3 * point
+        if c[0] != c[0]:  # no such contact point here: its deformation relaxes
+            relax = max(abs(speed), 0.1) / 0.01
+            for q in range(3):
+                dydt[state + q] = -relax * y[state + q]
+            for name in (L.normal_force, L.longitudinal_force, L.lateral_force, L.spin_moment,
+                         L.semi_axis_a, L.semi_axis_b):
+                s[l[i, name] + point] = 0.0
+            for name in (L.position_wheel, L.position_rail, L.contact_angle):
+                s[l[i, name] + point] = math.nan
+            s[l[i, L.creepage_x] + point] = y[state]
+            s[l[i, L.creepage_y] + point] = y[state + 1]
+            s[l[i, L.spin] + point] = y[state + 2]
+            continue
+        angle = c[Q.contact_angle]
+        radius = c[Q.rolling_radius]
+        lever = c[Q.lateral_position] - lateral
+        gap = c[Q.separation] - rail_height + dz + droll * lever  # vertical, > 0 lifted
+        lowest_gap = min(lowest_gap, gap)
+        cos_angle = math.cos(angle)
+        approach = -gap * cos_angle
+        approach_rate = (speed * rail_slope - vz - s[m + M.roll_rate] * lever) * cos_angle
+        normal, a, b = hertz_from_approach_kernel(
+            approach, c[Q.wheel_longitudinal_curvature],
+            c[Q.wheel_curvature] + c[Q.rail_curvature], p[i, P.contact_modulus], hertz)
+        elastic = 0.4 * normal * approach if normal > 0.0 else 0.0
+        damping = normal * p[i, P.normal_damping] * approach_rate
+        normal = max(normal + damping, 0.0)
+        ex, ey, ez, tx, ty, tz, nx, ny, nz = contact_frame(angle, sign, yaw)
+        nx -= rail_slope * nz  # the rail's longitudinal slope tilts the normal
+        # contact point from the centre of gravity; ahead by r dz/ds on a sloping rail
+        rho_x = c[Q.longitudinal_position] + radius * rail_slope
+        rho_y = c[Q.lateral_position] + rail_lateral - s[m + M.y]
+        rho_z = c[Q.vertical_position] + rail_height - height
+        wx, wy, wz = cross(ox, oy, oz, rho_x, rho_y, rho_z)
+        ux, uy, uz = vx + wx, vy + wy, vz + wz  # the wheel material's velocity at the contact
+        slip_x = ux * ex + uy * ey + uz * ez
+        slip_y = ux * tx + uy * ty + uz * tz
+        spin_slip = ox * nx + oy * ny + oz * nz
+        rolling = 0.5 * (abs(wheel_spin * radius) + abs(vx * ex + vy * ey))
+        fx, fy, mz, rx, ry, rs, _ = tangential_contact(
+            int(p[i, P.creep_law]), settings, a, b, normal, y[state], y[state + 1], y[state + 2],
+            slip_x, slip_y, spin_slip, rolling, p[i, P.relaxation_factor], p[i, P.damping_time],
+            p[i, P.static_friction], p[i, P.shear_modulus], p[i, P.poisson_ratio])
+        dydt[state], dydt[state + 1], dydt[state + 2] = rx, ry, rs
+        gx = fx * ex + fy * tx + normal * nx
+        gy = fx * ey + fy * ty + normal * ny
+        gz = fx * ez + fy * tz + normal * nz
+        mx, my, mzz = cross(rho_x, rho_y, rho_z, gx, gy, gz)
+        mx += mz * nx
+        my += mz * ny
+        mzz += mz * nz
+        fsum_x += gx
+        fsum_y += gy
+        fsum_z += gz
+        msum_x += mx
+        msum_y += my
+        msum_z += mzz
+        axle_torque += mx * ax_ + my * ay_ + mzz * az_
+        s[l[i, L.normal_force] + point] = normal
+        s[l[i, L.longitudinal_force] + point] = fx
+        s[l[i, L.lateral_force] + point] = fy
+        s[l[i, L.spin_moment] + point] = mz
+        s[l[i, L.creepage_x] + point] = y[state]
+        s[l[i, L.creepage_y] + point] = y[state + 1]
+        s[l[i, L.spin] + point] = y[state + 2]
+        s[l[i, L.semi_axis_a] + point] = a
+        s[l[i, L.semi_axis_b] + point] = b
+        s[l[i, L.position_wheel] + point] = c[Q.wheel_lateral_position]
+        s[l[i, L.position_rail] + point] = c[Q.rail_lateral_position]
+        s[l[i, L.contact_angle] + point] = angle
+        s[l[i, L.slip_loss]] -= fx * slip_x + fy * slip_y + mz * spin_slip
+        s[l[i, L.contact_loss]] += damping * approach_rate if normal > 0.0 else 0.0
+        s[l[i, L.elastic_energy]] += elastic
+    f, q = l[i, L.force], l[i, L.moment]
+    s[f] += fsum_x
+    s[f + 1] += fsum_y
+    s[f + 2] += fsum_z
+    s[q] += msum_x
+    s[q + 1] += msum_y
+    s[q + 2] += msum_z
+    s[l[i, L.axle_force] + side] = -axle_torque / radius0
+    s[l[i, L.wheel_lateral_force] + side] = fsum_y
+    s[l[i, L.wheel_vertical_force] + side] = fsum_z
+    s[l[i, L.derailment_quotient] + side] = (-sign * fsum_y / fsum_z if fsum_z > 0.0
+                                             else -sign * fsum_y * math.inf if fsum_y != 0.0 else 0.0)
+    edge = min(lateral - p[i, P.table_start], p[i, P.table_end] - lateral)
+    return edge, p[i, P.lift_limit] - lowest_gap
+
+
+@njit(cache=True)
+def forces(t, y, dydt, s, p, l, x, d):
+    """Contact forces of both wheels of every wheelset on its body and drive."""
+    for i in range(p.shape[0]):
+        blob = d[l[i, L.data]:]
+        nh, nt = int(p[i, P.hertz_size]), int(p[i, P.table_size])
+        hertz = _hertz(blob[:nh])
+        table = unpack_table(blob[nh:nh + nt])
+        scratch = blob[nh + nt:nh + nt + 2 * SLOTS * N_QUANTITIES + 2]
+        contacts = scratch[:2 * SLOTS * N_QUANTITIES].reshape((2, SLOTS, N_QUANTITIES))
+        rest = scratch[2 * SLOTS * N_QUANTITIES:]
+        m, tr = l[i, L.motion], l[i, L.track]
+        r = rotation(s[m + M.roll], 0.0, s[m + M.yaw])
+        for side in range(2):
+            edge, lift = _wheel(i, side, y, dydt, s, p, l, x, d, hertz, table, contacts, rest, r)
+            s[l[i, L.margins] + side] = edge
+            s[l[i, L.margins] + 2 + side] = lift
+        s[l[i, L.track_shift_force]] = s[l[i, L.wheel_lateral_force]] + s[l[i, L.wheel_lateral_force] + 1]
+        s[l[i, L.lateral_displacement]] = s[m + M.y]
+        s[l[i, L.yaw]] = s[m + M.yaw]
+        s[l[i, L.curvature]] = s[tr]
+        s[l[i, L.cant]] = s[tr + 2]
+
+
+@njit(cache=True)
+def margins(t, y, g, s, p, l, x, d):
+    for i in range(p.shape[0]):
+        for e in range(4):
+            g[4 * i + e] = s[l[i, L.margins] + e]
+
+
+class Derailment(Hybrid):
+    """Ends the run when a wheel climbs past its table or lifts off: a derailment."""
+
+    def __init__(self, system, tables):
+        self.instances = tables.instances
+
+    def at_event(self, row, event, t, y):
+        what, side = event.rsplit("_", 1)
+        wheelset = self.instances[row].coords.get("wheelset", row + 1)
+        text = ("flange climb: the wheel ran past the contact table's edge (beyond the profile)"
+                if what == "flange_climb" else "wheel lift beyond the limit")
+        raise StopRun(f"derailment of wheelset {wheelset}, {side} wheel, at t = {t:.4f} s: {text}")
+
+
+_PER_POINT = (("side", SIDES), ("contact_point", tuple(range(SLOTS))))
+_PER_SIDE = (("side", SIDES),)
+KIND = Kind(
+    name="wheelset_contact",
+    description=__doc__,
+    parameters=PARAMETERS,
+    states=STATES,
+    ports=PORTS,
+    uses_data=True,
+    stages=(Stage("forces", forces, reads=("motion", "track", "wheel_angular_speed"),
+                  writes=tuple(p.name for p in PORTS if p.direction in ("out", "add"))),),
+    events=EVENTS,
+    event_kernel=margins,
+    event_reads=("margins",),
+    hybrid=Derailment,
+    outputs=(
+        Output("contact_force_normal", "normal_force", "N", "wheel-rail normal force", _PER_POINT),
+        Output("contact_force_longitudinal", "longitudinal_force", "N",
+               "longitudinal creep force on the wheel, contact frame", _PER_POINT),
+        Output("contact_force_lateral", "lateral_force", "N",
+               "lateral creep force on the wheel, contact frame", _PER_POINT),
+        Output("spin_moment", "spin_moment", "N m", "spin creep moment on the wheel", _PER_POINT),
+        Output("creepage_longitudinal", "creepage_x", "1", "longitudinal creepage (transient)", _PER_POINT),
+        Output("creepage_lateral", "creepage_y", "1", "lateral creepage (transient)", _PER_POINT),
+        Output("spin_creepage", "spin", "1/m", "spin creepage (transient)", _PER_POINT),
+        Output("contact_semi_axis_a", "semi_axis_a", "m", "contact ellipse semi-axis along the rolling "
+               "direction", _PER_POINT),
+        Output("contact_semi_axis_b", "semi_axis_b", "m", "contact ellipse lateral semi-axis", _PER_POINT),
+        Output("contact_position_wheel", "position_wheel", "m", "lateral position of the contact on "
+               "the wheel profile (0 at the running circle, flange negative)", _PER_POINT),
+        Output("contact_position_rail", "position_rail", "m", "lateral position of the contact on "
+               "the rail profile", _PER_POINT),
+        Output("contact_angle", "contact_angle", "rad", "contact angle (positive when the normal force "
+               "on the wheel points to the track centre)", _PER_POINT),
+        Output("wheel_lateral_force", "wheel_lateral_force", "N", "Y: lateral force of the rail on "
+               "the wheel, track frame, positive to the left", _PER_SIDE),
+        Output("wheel_vertical_force", "wheel_vertical_force", "N", "Q: vertical force of the rail "
+               "on the wheel, track frame", _PER_SIDE),
+        Output("derailment_quotient", "derailment_quotient", "1", "Y/Q, Y positive towards the "
+               "track centre", _PER_SIDE),
+        Output("track_shift_force", "track_shift_force", "N", "ΣY: sum of the wheels' lateral "
+               "forces, positive to the left"),
+        Output("wheelset_lateral_displacement", "lateral_displacement", "m", "wheelset lateral "
+               "displacement relative to the track centre line"),
+        Output("wheelset_yaw", "yaw", "rad", "wheelset yaw relative to the track"),
+        Output("track_curvature", "curvature", "1/m", "track curvature at the wheelset (left positive)"),
+        Output("track_cant", "cant", "rad", "design cant angle at the wheelset (positive raises the "
+               "right rail)"),
+    ),
+)
