@@ -197,6 +197,48 @@ def interpolate_contacts(arrays, lateral_displacement, yaw_angle, contacts, whee
     return 1 if (out_y or out_psi) else 0
 
 
+def pack_table(arrays: ContactTableArrays) -> np.ndarray:
+    """The table's arrays as one float64 vector, for a component's data blob.
+
+    Layout: n_yaw, n_y, slots, n_quantities, then grid, values, slopes, transitions, kinks,
+    wheelset_values, wheelset_slopes, each flattened (C order); :func:`unpack_table` reads it back.
+    """
+    n_yaw, n_y, _, slots, quantities = arrays.values.shape
+    head = np.array([n_yaw, n_y, slots, quantities], dtype=float)
+    return np.concatenate([head] + [np.ascontiguousarray(a, dtype=float).ravel() for a in arrays])
+
+
+@njit(cache=True)
+def unpack_table(flat):
+    """The :class:`ContactTableArrays` views of a vector from :func:`pack_table` (no copies)."""
+    n_yaw, n_y, slots, q = int(flat[0]), int(flat[1]), int(flat[2]), int(flat[3])
+    o = 4
+    grid = flat[o:o + 6]
+    o += 6
+    size = n_yaw * n_y * 2 * slots * q
+    values = flat[o:o + size].reshape((n_yaw, n_y, 2, slots, q))
+    o += size
+    slopes = flat[o:o + size].reshape((n_yaw, n_y, 2, slots, q))
+    o += size
+    size = n_yaw * (n_y - 1) * 2 * slots
+    transitions = flat[o:o + size].reshape((n_yaw, n_y - 1, 2, slots))
+    o += size
+    kinks = flat[o:o + n_yaw * (n_y - 1)].reshape((n_yaw, n_y - 1))
+    o += n_yaw * (n_y - 1)
+    wheelset_values = flat[o:o + n_yaw * n_y * 2].reshape((n_yaw, n_y, 2))
+    o += n_yaw * n_y * 2
+    wheelset_slopes = flat[o:o + n_yaw * n_y * 2].reshape((n_yaw, n_y, 2))
+    return ContactTableArrays(grid, values, slopes, transitions, kinks, wheelset_values,
+                              wheelset_slopes)
+
+
+def packed_table_size(flat) -> int:
+    """Length of a packed table (to find what follows it in a blob)."""
+    n_yaw, n_y, slots, q = (int(v) for v in flat[:4])
+    return (4 + 6 + 2 * n_yaw * n_y * 2 * slots * q + n_yaw * (n_y - 1) * 2 * slots
+            + n_yaw * (n_y - 1) + 2 * n_yaw * n_y * 2)
+
+
 @njit(cache=True)
 def primary_slot(contacts, side):
     """Slot index of the contact proper (smallest separation) of one side; −1 if none."""
