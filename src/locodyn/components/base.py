@@ -95,6 +95,8 @@ class Stage:
     the states and signals it reads, with constant coefficients, and every reader of those sums
     is linear in them: its Jacobian block is computed once instead of at every Jacobian.
     rates: the own states whose rates the stage writes (None: all of them).
+    rows: which instances the stage serves, a predicate on an instance's parameters (None: all);
+    the kernel skips the others itself. Two stages may write the same port for different rows.
     depends: for the Jacobian's sparsity, what a written port (by name) or a state's rate
     (``"rate:<state>"``) depends on: read ports and own states by name. Without an entry, on every
     read port and every own state.
@@ -109,6 +111,10 @@ class Stage:
     linear: bool = False
     rates: tuple[str, ...] | None = None
     depends: dict = field(default_factory=dict)
+    rows: Callable[[dict], bool] | None = None
+
+    def serves(self, instance) -> bool:
+        return self.rows is None or bool(self.rows(instance.parameters))
 
     def __post_init__(self):
         if self.role not in ROLES:
@@ -138,6 +144,12 @@ class Output:
     units: str
     long_name: str
     dims: tuple = ()
+    instance_dims: bool = True  # False: a variable of one instance, without its coordinates
+
+
+class StopRun(Exception):
+    """Raised by a kind's Python part to end a run early (e.g. a derailment): the results up to
+    then are kept and marked incomplete, with this message."""
 
 
 class Hybrid:

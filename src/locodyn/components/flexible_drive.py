@@ -122,6 +122,7 @@ def outputs(t, y, dydt, s, p, l, x, d):
         for k in range(n_out):
             s[l[i, L.drivetrain_output] + k] = values[k]
         s[l[i, L.gear_mesh_torque]] = values[int(p[i, P.output_gear_mesh])]
+        s[l[i, L.reaction_moment]] -= values[int(p[i, P.output_gear_mesh])]
         s[l[i, L.pinion_torque]] = values[int(p[i, P.output_pinion])]
         coupling = int(p[i, P.output_coupling])
         s[l[i, L.coupling_torque]] = values[coupling] if coupling >= 0 else 0.0
@@ -144,7 +145,8 @@ KIND = Kind(
               writes=("gear_loss", "kinetic_energy", "elastic_energy"),
               depends={"rate:modal_displacement": ("modal_velocity",)}),
         Stage("outputs", outputs, reads=("motor_torque", "contact_force"),
-              writes=("drivetrain_output", "gear_mesh_torque", "pinion_torque", "coupling_torque"),
+              writes=("drivetrain_output", "gear_mesh_torque", "pinion_torque", "coupling_torque",
+                      "reaction_moment"),
               role="output"),
     ),
     outputs=DRIVE_OUTPUTS + (

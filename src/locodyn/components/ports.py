@@ -18,6 +18,8 @@ DRIVE_PORTS = (
     Port("pinion_torque", "N m", "out", "torque transmitted by the pinion"),
     Port("gear_mesh_torque", "N m", "out", "torque between pinion and gear, on the gear side"),
     Port("gear_loss", "W", "add", "power lost in the drive", optional=True),
+    Port("reaction_moment", "N m", "add", "reaction of the gear torque on the body carrying the "
+         "motor, about its y axis (3-D model)", optional=True),
     Port("kinetic_energy", "J", "add", "kinetic energy of the rotating parts", optional=True),
 )
 

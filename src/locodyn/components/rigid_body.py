@@ -286,8 +286,8 @@ KIND = Kind(
         Output("body_acceleration", "acceleration", "m/s2", "acceleration at the centre of gravity "
                "as an accelerometer on the body measures it (body axes), less 1 g vertically",
                _DIMS_AXIS),
-        Output("{entry}", "frame", "", ""),
-        Output("{entry}", "frame_acceleration", "", ""),
-        Output("{entry}", "holding_force", "", ""),
+        Output("{entry}", "frame", "", "", instance_dims=False),
+        Output("{entry}", "frame_acceleration", "", "", instance_dims=False),
+        Output("{entry}", "holding_force", "", "", instance_dims=False),
     ),
 )

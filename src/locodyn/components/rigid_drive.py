@@ -53,7 +53,9 @@ def rates(t, y, dydt, s, p, l, x, d):
         )
         dydt[x[i]] = acceleration
         s[l[i, L.pinion_torque]] = pinion
-        s[l[i, L.gear_mesh_torque]] = gear_side_torque(pinion, ratio, efficiency)
+        gear = gear_side_torque(pinion, ratio, efficiency)
+        s[l[i, L.gear_mesh_torque]] = gear
+        s[l[i, L.reaction_moment]] -= gear
         s[l[i, L.gear_loss]] += gear_loss_power(pinion, s[l[i, L.motor_speed]], efficiency)
 
 
@@ -68,7 +70,7 @@ KIND = Kind(
                                         "wheel_angular_speed", "wheelset_angular_speed",
                                         "kinetic_energy")),
         Stage("rates", rates, reads=("motor_torque", "contact_force", "motor_speed"),
-              writes=("pinion_torque", "gear_mesh_torque", "gear_loss")),
+              writes=("pinion_torque", "gear_mesh_torque", "gear_loss", "reaction_moment")),
     ),
     outputs=DRIVE_OUTPUTS,
 )

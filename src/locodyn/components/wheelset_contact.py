@@ -29,13 +29,14 @@ from ..contact.geometry import CONTACT_QUANTITIES, N_QUANTITIES
 from ..contact.hertz import HertzTable, hertz_from_approach_kernel
 from ..contact.tables import interpolate_contacts, unpack_table
 from ..contact.creep import SETTINGS_SIZE
-from ..contact.wheel_rail import contact_frame, tangential_contact
+from ..contact.wheel_rail import MINIMUM_SIZE, contact_frame, tangential_contact
 from ..mechanics.track_frame import cross, rotation
 from ..track.lookup import RAIL_OFFSET
 from .base import Event, Hybrid, Kind, Output, Parameter, Port, State, Stage, StopRun, columns, kind_columns
 from .rigid_body import M, N_MOTION
 
 SLOTS = 2
+CONFORMAL_FLOOR = 0.1  # smallest lateral curvature sum over the rolling one (see _wheel)
 POINTS = 2 * SLOTS
 Q = columns(name for name, _, _ in CONTACT_QUANTITIES)
 PARAMETERS = (
@@ -49,6 +50,7 @@ PARAMETERS = (
     Parameter("static_friction", "1", "friction coefficient μ0"),
     Parameter("creep_law", "1", "id of the creep law (locodyn.contact.CREEP_LAWS)"),
     Parameter("lift_limit", "m", "wheel lift off the rail taken as a derailment"),
+    Parameter("max_separation", "m", "largest separation at which the table reports a contact point"),
     Parameter("table_start", "m", "first lateral displacement of the contact table"),
     Parameter("table_end", "m", "last lateral displacement of the contact table"),
     Parameter("hertz_size", "1", "length of the Hertz table at the start of the data"),
@@ -144,7 +146,7 @@ def _wheel(i, side, y, dydt, s, p, l, x, d, hertz, table, contacts, rest, r):
         c = contacts[side, k]
         state = x[i] + 3 * point
         if c[0] != c[0]:  # no such contact point here: its deformation relaxes
-            relax = max(abs(speed), 0.1) / 0.01
+            relax = abs(speed) / (p[i, P.relaxation_factor] * MINIMUM_SIZE)
             for q in range(3):
                 dydt[state + q] = -relax * y[state + q]
             for name in (L.normal_force, L.longitudinal_force, L.lateral_force, L.spin_moment,
@@ -164,9 +166,12 @@ def _wheel(i, side, y, dydt, s, p, l, x, d, hertz, table, contacts, rest, r):
         cos_angle = math.cos(angle)
         approach = -gap * cos_angle
         approach_rate = (speed * rail_slope - vz - s[m + M.roll_rate] * lever) * cos_angle
-        normal, a, b = hertz_from_approach_kernel(
-            approach, c[Q.wheel_longitudinal_curvature],
-            c[Q.wheel_curvature] + c[Q.rail_curvature], p[i, P.contact_modulus], hertz)
+        # a conformal point (flange root) is not Hertzian: its lateral curvature sum is held at
+        # a tenth of the rolling one, so the ellipse stays a contact patch (b/a ≤ about 4.5)
+        curvature_x = c[Q.wheel_longitudinal_curvature]
+        curvature_y = max(c[Q.wheel_curvature] + c[Q.rail_curvature], CONFORMAL_FLOOR * curvature_x)
+        normal, a, b = hertz_from_approach_kernel(approach, curvature_x, curvature_y,
+                                                  p[i, P.contact_modulus], hertz)
         elastic = 0.4 * normal * approach if normal > 0.0 else 0.0
         damping = normal * p[i, P.normal_damping] * approach_rate
         normal = max(normal + damping, 0.0)
@@ -182,10 +187,13 @@ def _wheel(i, side, y, dydt, s, p, l, x, d, hertz, table, contacts, rest, r):
         slip_y = ux * tx + uy * ty + uz * tz
         spin_slip = ox * nx + oy * ny + oz * nz
         rolling = 0.5 * (abs(wheel_spin * radius) + abs(vx * ex + vy * ey))
+        # out of contact the creep states follow the point's kinematics, faded in from where
+        # the table first reports the point (its largest separation), so nothing jumps
+        fade = min(max(1.0 - gap / p[i, P.max_separation], 0.0), 1.0) ** 2
         fx, fy, mz, rx, ry, rs, _ = tangential_contact(
             int(p[i, P.creep_law]), settings, a, b, normal, y[state], y[state + 1], y[state + 2],
-            slip_x, slip_y, spin_slip, rolling, p[i, P.relaxation_factor], p[i, P.damping_time],
-            p[i, P.static_friction], p[i, P.shear_modulus], p[i, P.poisson_ratio])
+            fade * slip_x, fade * slip_y, fade * spin_slip, rolling, p[i, P.relaxation_factor],
+            p[i, P.damping_time], p[i, P.static_friction], p[i, P.shear_modulus], p[i, P.poisson_ratio])
         dydt[state], dydt[state + 1], dydt[state + 2] = rx, ry, rs
         gx = fx * ex + fy * tx + normal * nx
         gy = fx * ey + fy * ty + normal * ny

@@ -21,6 +21,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from sksundae.cvode import CVODE
 
+from ..components.base import StopRun
+
 ROOT_RETURN = 2  # CVODE status: stopped at a root of the event functions
 
 
@@ -116,6 +118,8 @@ def integrate(
                 break
     except KeyboardInterrupt:  # keep what was computed, marked incomplete
         complete, message = False, f"interrupted by the user at t = {t:.6g} s"
+    except StopRun as stop:  # a kind ended the run (a derailment): keep what was computed
+        complete, message = False, str(stop)
     if hasattr(hybrid, "finish"):
         hybrid.finish(t, y)
     return IntegrationResult(

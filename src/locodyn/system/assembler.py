@@ -56,6 +56,7 @@ class Instance:
     data: np.ndarray | None = None
     extra: object = None
     entries: dict = field(default_factory=dict)  # port → per-entry (variable, units, long_name)
+    shares_data: "Instance | None" = None  # an earlier instance of the kind whose data it reads
     scales: dict = field(default_factory=dict)  # state → typical scale of each entry (tolerances)
     links: dict = field(default_factory=dict)  # port → [(instance, port, index)]
     row: int = -1
@@ -77,7 +78,8 @@ class SystemBuilder:
         self.instances: list[Instance] = []
 
     def add(self, kind: Kind, label: str, parameters: dict | None = None, **options) -> Instance:
-        """Add an instance of ``kind``; options: coords, sizes, data, extra, entries, scales."""
+        """Add an instance of ``kind``; options: coords, sizes, data, shares_data, extra, entries,
+        scales."""
         parameters = dict(parameters or {})
         known = {p.name for p in kind.parameters}
         unknown = set(parameters) - known
@@ -316,11 +318,19 @@ class System:
             l = np.zeros((len(rows), len(kind.link_names)), dtype=np.int64)
             blobs = []
             d_size = 0
+            data_offsets = {}
             for r, instance in enumerate(rows):
                 for c, port in enumerate(kind.ports):
                     l[r, c] = self.port_slots[(id(instance), port.name)][0]
-                if kind.uses_data:
+                if kind.uses_data and instance.shares_data is not None:
+                    shared = instance.shares_data
+                    if id(shared) not in data_offsets:
+                        raise AssemblyError(f"{kind.name} '{instance.label}': shares the data of "
+                                            f"'{shared.label}', which is not an earlier {kind.name}")
+                    l[r, -1] = data_offsets[id(shared)]
+                elif kind.uses_data:
                     blob = np.asarray(instance.data if instance.data is not None else [], float)
+                    data_offsets[id(instance)] = d_size
                     l[r, -1] = d_size
                     blobs.append(blob.ravel())
                     d_size += blob.size
@@ -403,6 +413,8 @@ class System:
     def _stage_slots(self, kind, stage, ports):
         slots = set()
         for instance in self._by_kind[kind.name]:
+            if not stage.serves(instance):
+                continue
             for port in ports:
                 first, n = self.port_slots[(id(instance), port)]
                 if n:
@@ -456,7 +468,7 @@ class System:
                         name, units, long_name = entry
                         variable = output.variable.format(entry=name, label=instance.label)
                         labels = ()
-                        dims = tuple(instance.coords)
+                        dims = tuple(instance.coords) if output.instance_dims else ()
                     else:
                         variable = output.variable.format(label=instance.label)
                         units, long_name = output.units, output.long_name
@@ -468,7 +480,8 @@ class System:
                     if spec["dims"] != dims or spec["units"] != units:
                         raise AssemblyError(f"output {variable!r}: instances disagree on dims or units "
                                             f"({spec['dims']} [{spec['units']}] vs {dims} [{units}])")
-                    spec["entries"].append((tuple(instance.coords.values()) + labels, len(columns)))
+                    own = tuple(instance.coords.values()) if (output.instance_dims or not per_entry) else ()
+                    spec["entries"].append((own + labels, len(columns)))
                     columns.append((source, index))
         self.outputs = [OutputColumn(name, v["units"], v["long_name"], v["dims"], v["entries"])
                         for name, v in variables.items()]

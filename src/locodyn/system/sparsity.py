@@ -55,6 +55,8 @@ def _pattern(system, skip_linear):
             return False
         changed = False
         for instance in by_kind[step.kind]:
+            if not stage.serves(instance):
+                continue
             blocks = own_blocks(instance)
             everything = dependencies(instance, stage, tuple(stage.reads) + tuple(blocks), blocks)
             for port in stage.writes:
