@@ -28,7 +28,10 @@ from .drivetrain.check import check_description
 from .tomlfile import read_toml
 from .traction.controller import AutomaticPlan, TablePlan
 from .validation import error_lines, suggestion
-from .vehicle.description import Vehicle, VehicleError, load_vehicle
+from .track.errors import TrackError
+from .track.schema import TrackDescription
+from .vehicle.description import Vehicle, VehicleError, load_vehicle, resolve_vehicle
+from .vehicle.multibody_description import MultibodyVehicle, is_multibody, load_multibody
 
 MAX_POSITION = 99  # the schema's bound; a vehicle's own table sets the real one
 MAX_FIELD_WEAKENING = 20
@@ -285,13 +288,27 @@ class DrivetrainOptions(_Section):
     resolves every tooth pass, and output_interval must too."""
 
 
+class Start(_Section):
+    """How a multibody run starts."""
+
+    speed: Annotated[float, Field(ge=0.0, le=150.0)] = 0.0
+    """Speed at t = 0 [m/s]; the vehicle starts in its equilibrium at that speed."""
+    hold_speed: bool = False
+    """Keep the speed constant (a test run at a set speed): the force that takes is reported."""
+    position: Annotated[float, Field(ge=0.0)] | None = None
+    """Arc length of the carbody's centre on the track at t = 0 [m]; default the vehicle's front
+    half length plus 5 m past the track's start."""
+
+
 class Scenario(_Section):
     duration: Annotated[float, Field(gt=0.0, le=86400.0)]
     """Simulated time [s]."""
     output_interval: Annotated[float, Field(gt=0.0)] = 0.01
     """Sampling interval of the results [s]."""
-    model: Literal["longitudinal"] = "longitudinal"
-    """The vehicle model: the locomotive as one mass along the track with its wheelsets' rotation."""
+    model: Literal["longitudinal", "multibody"] = "longitudinal"
+    """The vehicle model: "longitudinal", the locomotive as one mass along a straight track with its
+    wheelsets' rotation; "multibody", the 3-D vehicle (bodies, suspension, profile contact) on the
+    [track] (a multibody vehicle description, e.g. "eu07-3d")."""
     vehicle: str = "eu07"
     """A built-in vehicle description or a path to one (relative to the scenario file)."""
     overrides: dict[str, Any] = {}
@@ -302,13 +319,20 @@ class Scenario(_Section):
     line: Line = Line()
     train: Train = Train()
     rail: Rail = Rail(condition="dry")
-    program: Annotated[TableProgram | AutomaticProgram, Field(discriminator="mode")]
+    program: Annotated[TableProgram | AutomaticProgram, Field(discriminator="mode")] | None = None
+    """The travel program (a vehicle with traction needs one)."""
+    track: TrackDescription | None = None
+    """The track of a multibody run: alignment and irregularities (locodyn.track)."""
+    start: Start = Start()
+    """Initial speed and position of a multibody run."""
+    output_variables: list[str] = []
+    """Result variables to keep (default: all); unknown names are refused."""
     protection: Protection = Protection()
     solver: Solver = Solver()
     description: str = ""
     """What the scenario shows, in a sentence (kept in the results' attributes)."""
 
-    _vehicle: Vehicle | None = PrivateAttr(default=None)
+    _vehicle: Vehicle | MultibodyVehicle | None = PrivateAttr(default=None)
     _folder: str | None = PrivateAttr(default=None)
 
     @model_validator(mode="after")
@@ -330,18 +354,72 @@ class Scenario(_Section):
     def _vehicle_fits(self, info: ValidationInfo):
         folder = (info.context or {}).get("folder")
         try:
-            vehicle = load_vehicle(self.vehicle, overrides=dict(self.overrides), relative_to=folder)
+            path = resolve_vehicle(self.vehicle, folder)
+            data = read_toml(path, f"vehicle {self.vehicle!r}", VehicleError)
+            multibody = is_multibody(data)
+            if multibody != (self.model == "multibody"):
+                raise VehicleError(
+                    f"a {'multibody' if multibody else 'longitudinal'} vehicle description; "
+                    f"model = {self.model!r} needs a {self.model} one"
+                    + (" (e.g. 'eu07-3d', 'manchester-1')" if self.model == "multibody" else " (e.g. 'eu07')"))
+            vehicle = (load_multibody(path, dict(self.overrides), folder, data) if multibody
+                       else load_vehicle(self.vehicle, overrides=dict(self.overrides), relative_to=folder))
         except VehicleError as exc:
             key = "'overrides'" if self.overrides and "override" in str(exc) else f"'vehicle' = {self.vehicle!r}"
             raise ValueError(f"{key}: {exc}") from None
-        problems = self.program.problems(vehicle)
-        if problems:
-            raise ValueError("\n  ".join(problems))
-        if self.drivetrain == "flexible":
-            self._check_drive_trains(vehicle, folder)
+        traction = vehicle.traction if isinstance(vehicle, MultibodyVehicle) else vehicle
+        if traction is not None:
+            if self.program is None:
+                raise ValueError(f"'program': vehicle {vehicle.name!r} has traction; give a travel "
+                                 f"program ([program] with mode = \"table\" or \"automatic\")")
+            problems = self.program.problems(traction)
+            if problems:
+                raise ValueError("\n  ".join(problems))
+            if self.drivetrain == "flexible":
+                self._check_drive_trains(traction, folder)
+        elif self.program is not None:
+            raise ValueError(f"'program': vehicle {vehicle.name!r} has no traction to program")
+        if self.model == "multibody":
+            self._check_multibody(vehicle)
+        else:
+            for key, unset in (("track", None), ("start", Start())):
+                if getattr(self, key) != unset:
+                    raise ValueError(f"'{key}': only for model = \"multibody\" (the longitudinal "
+                                     f"model runs on straight track at train.grade)")
         self._vehicle = vehicle
         self._folder = None if folder is None else str(folder)
         return self
+
+    def _check_multibody(self, vehicle: MultibodyVehicle) -> None:
+        if self.track is None:
+            raise ValueError("'track': model = \"multibody\" runs on a track; give a [track] "
+                             "section (elements, irregularities)")
+        if self.train.grade != 0.0:
+            raise ValueError(f"'train.grade' = {self.train.grade}: in model = \"multibody\" the "
+                             f"grade is the track's (its elements' grade)")
+        if self.drivetrain == "flexible" and self.start.speed > 0.0:
+            raise ValueError(f"'start.speed' = {self.start.speed}: a flexible drive train starts from "
+                             f"standstill (its modal states have no rolling equilibrium yet)")
+        alignment = self.track.alignment()
+        length = alignment.end - alignment.start
+        reach = vehicle_reach(vehicle)
+        position = self.start.position if self.start.position is not None else alignment.start + reach[0] + 5.0
+        if not alignment.start + reach[0] <= position <= alignment.end - reach[1]:
+            raise ValueError(
+                f"'start.position' = {position:g} m: the vehicle ({reach[0]:.2f} m ahead of and "
+                f"{reach[1]:.2f} m behind the carbody's centre) must stand on the track "
+                f"[{alignment.start:g}, {alignment.end:g}] m ({length:g} m long)")
+
+    def start_position(self) -> float:
+        """Arc length of the carbody's centre at t = 0 [m] (multibody)."""
+        if self.start.position is not None:
+            return self.start.position
+        return self.track.alignment().start + vehicle_reach(self.vehicle_description())[0] + 5.0
+
+    def traction_vehicle(self) -> Vehicle | None:
+        """The description of the traction circuit, motors and drives (None: unpowered)."""
+        vehicle = self.vehicle_description()
+        return vehicle.traction if isinstance(vehicle, MultibodyVehicle) else vehicle
 
     def _check_drive_trains(self, vehicle: Vehicle, folder) -> None:
         """Every flexible drive-train description loads and fits the coupled simulation."""
@@ -372,15 +450,29 @@ class Scenario(_Section):
         """The folder of the scenario file (where relative paths in it are), if it came from one."""
         return self._folder
 
-    def vehicle_description(self) -> Vehicle:
+    def vehicle_description(self) -> Vehicle | MultibodyVehicle:
         """The validated vehicle with the scenario's overrides applied."""
-        return self._vehicle if self._vehicle is not None else load_vehicle(self.vehicle, dict(self.overrides))
+        if self._vehicle is not None:
+            return self._vehicle
+        if self.model == "multibody":
+            return load_multibody(self.vehicle, dict(self.overrides))
+        return load_vehicle(self.vehicle, dict(self.overrides))
 
     def plan(self):
-        """The travel program as the controller's plain data."""
+        """The travel program as the controller's plain data (None without a program)."""
+        if self.program is None:
+            return None
         if isinstance(self.program, AutomaticProgram):
-            return self.program.plan(self.vehicle_description())
+            return self.program.plan(self.traction_vehicle())
         return self.program.plan()
+
+
+def vehicle_reach(vehicle: MultibodyVehicle) -> tuple[float, float]:
+    """How far the vehicle's wheelsets reach ahead of and behind the carbody's centre [m]."""
+    bodies = vehicle.schema.bodies
+    centre = bodies[vehicle.body_names("carbody")[0]].position.value[0]
+    xs = [bodies[n].position.value[0] - centre for n in vehicle.wheelsets()]
+    return max(xs) + 1.0, -min(xs) + 1.0
 
 
 def builtin_scenarios() -> dict[str, Path]:

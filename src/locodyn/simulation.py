@@ -23,7 +23,9 @@ from .scenario import Scenario, ScenarioError, load_scenario, parse_scenario
 from .solver.segments import integrate, warm_up
 from .system.assembler import System
 from .system.codegen import Compiled, compile_system, fill_linear_block, userdata
+from .solver.equilibrium import steady_state
 from .vehicle.longitudinal import FlexibleDriveChoice, Operation, TrainData, build_longitudinal
+from .vehicle.multibody import TrackRun, build_multibody, follow_rails, rail_irregularities, steady_state_problem
 
 ABSOLUTE_TOLERANCE_FACTOR = 100.0  # atol_i = factor · rtol · typical scale of state i
 
@@ -62,8 +64,11 @@ def scenario_text(scenario: Scenario) -> str:
     return tomli_w.dumps(data)
 
 
-def operation(scenario: Scenario) -> Operation:
-    """What the scenario decides besides the vehicle, as the components' plain data."""
+def operation(scenario: Scenario) -> Operation | None:
+    """What the scenario decides besides the vehicle, as the components' plain data (None for an
+    unpowered multibody vehicle: it has no traction to operate)."""
+    if scenario.traction_vehicle() is None:
+        return None
     train = scenario.train
     law, settings = scenario.rail.creep_settings()
     drive = "rigid"
@@ -74,7 +79,8 @@ def operation(scenario: Scenario) -> Operation:
                                     scenario.folder())
     return Operation(
         line_voltage=scenario.line.voltage,
-        grade=train.grade / 1000.0,
+        grade=(train.grade / 1000.0 if scenario.model == "longitudinal"
+               else float(scenario.track.alignment().grade(scenario.start_position()))),
         train=TrainData(train.mass, train.running_resistance.a, train.running_resistance.b,
                         train.running_resistance.c, train.coupler_stiffness, train.coupler_damping)
         if train.mass > 0.0 else None,
@@ -98,6 +104,7 @@ class Simulation:
     compiled: Compiled
     userdata: tuple
     compile_time: float  # [s] generating and compiling (or loading from the cache)
+    initial: np.ndarray | None = None  # the state at t = 0 (None: zero)
 
     def atol(self) -> np.ndarray:
         return self.system.scales() * ABSOLUTE_TOLERANCE_FACTOR * self.scenario.solver.rtol
@@ -114,7 +121,10 @@ def assemble(scenario: Scenario, extend=None) -> System:
     extend: a function given the :class:`~locodyn.system.assembler.SystemBuilder` with the model's
     instances, to add and connect instances of further kinds before assembly.
     """
-    builder = build_longitudinal(scenario.vehicle_description(), operation(scenario))
+    if scenario.model == "multibody":
+        builder = build_multibody(scenario.vehicle_description(), track_run(scenario))
+    else:
+        builder = build_longitudinal(scenario.vehicle_description(), operation(scenario))
     if extend is not None:
         extend(builder)
     return builder.build()
@@ -131,7 +141,40 @@ def build(scenario="eu07-startup", overrides: dict | None = None, extend=None) -
     system.keep_initial()
     warm_up(compiled.rhs, compiled.events, system.event_directions, compiled.jacobian, compiled.sample,
             data, system.state_count, system.output_indices.size)
-    return Simulation(parsed, text, system, compiled, data, time.perf_counter() - started)
+    compile_time = time.perf_counter() - started
+    initial = initial_state(parsed, system, compiled, data)
+    system.reset()
+    return Simulation(parsed, text, system, compiled, data, compile_time, initial)
+
+
+def track_run(scenario: Scenario) -> TrackRun:
+    """What the multibody model needs of a scenario: the packed track, the start, the traction's
+    operation (or the rail's friction and creep law for an unpowered vehicle)."""
+    track = scenario.track.build(scenario.folder())
+    law, settings = scenario.rail.creep_settings()
+    return TrackRun(track=track.pack(), start=scenario.start_position(),
+                    initial_speed=scenario.start.speed, hold_speed=scenario.start.hold_speed,
+                    operation=operation(scenario),
+                    static_friction=scenario.rail.polach_parameters()["static_friction"],
+                    creep_law=law, creep_settings=np.asarray(settings, float))
+
+
+def initial_state(scenario: Scenario, system: System, compiled: Compiled, data) -> np.ndarray:
+    """The state at t = 0: zero for the longitudinal model; for the multibody model the vehicle in
+    its steady state at the start speed (bodies settled on their springs, wheels rolling)."""
+    if scenario.model != "multibody":
+        return np.zeros(system.state_count)
+    y0, unknowns, equations, scales, rate_scales = steady_state_problem(system, track_run(scenario))
+    rails = rail_irregularities(system)
+    measured = rails.copy()
+    rails[:] = 0.0  # the steady state on the ideal track, then placed onto the real rails
+    try:
+        y = steady_state(compiled.rhs, data, y0, unknowns, equations, scales, rate_scales,
+                         describe=system.describe_state)
+    finally:
+        rails[:] = measured
+    follow_rails(system, y)
+    return y
 
 
 class _Hybrid:
@@ -172,7 +215,7 @@ def run(scenario="eu07-startup", progress=None, overrides: dict | None = None, e
 def integrate_simulation(simulation: Simulation, progress=None) -> xr.Dataset:
     system, scenario = simulation.system, simulation.scenario
     system.reset()
-    y = np.zeros(system.state_count)
+    y = np.zeros(system.state_count) if simulation.initial is None else simulation.initial.copy()
     for hybrid in system.hybrids:
         hybrid.start(y)
     compiled = simulation.compiled
@@ -217,11 +260,24 @@ def _dataset(simulation: Simulation, result) -> xr.Dataset:
     for hybrid in system.hybrids:
         if hasattr(hybrid, "extremes"):
             attrs.update(hybrid.extremes())
-    ds = build_dataset(system.outputs, result.times, result.samples, attrs)
-    radii = vehicle.per_instance("wheelset.radius")
+    if scenario.model == "multibody":
+        attrs["model"] = (f"multibody (3-D bodies on the track), {scenario.drivetrain} drive train, "
+                          f"{law} creep law with transient creepage and spin")
+        attrs["hold_speed"] = int(scenario.start.hold_speed)
+    outputs = system.outputs
+    if scenario.output_variables:
+        outputs = [o for o in outputs if o.name in scenario.output_variables]
+    ds = build_dataset(outputs, result.times, result.samples, attrs)
+    if scenario.model == "multibody":
+        radii = [float(vehicle.schema.bodies[n].radius.value) for n in vehicle.wheelsets()]
+    else:
+        radii = vehicle.per_instance("wheelset.radius")
     ds["wheel_radius"] = xr.Variable(("wheelset",), np.asarray(radii, float),
                                      attrs={"units": "m", "long_name": "nominal rolling radius"})
-    left = envelope_violations(ds, vehicle, protection)
+    traction = scenario.traction_vehicle()
+    left = envelope_violations(ds, traction, protection) if traction is not None else []
+    if result.message.startswith("derailment"):
+        left.append(result.message)
     ds.attrs["protection_events"] = "\n".join(f"{t:.3f} s: {what}" for t, what in protection)
     ds.attrs["safe_envelope"] = "left" if left else "kept"
     ds.attrs["envelope_violations"] = "\n".join(left)

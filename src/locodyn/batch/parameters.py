@@ -62,6 +62,23 @@ SCENARIO_PARAMETERS: dict[str, tuple[str, str]] = {
     "solver.rtol": ("1", "relative tolerance of the integrator"),
     "solver.max_step": ("s", "largest internal step (0 = unbounded)"),
     "solver.max_order": ("1", "highest BDF order"),
+    "output_variables": ("", "result variables kept"),
+    "start.speed": ("m/s", "speed at the start of a multibody run"),
+    "start.hold_speed": ("1", "speed held constant (1 = on)"),
+    "start.position": ("m", "arc length of the carbody centre at the start"),
+    "track.gauge": ("m", "nominal track gauge"),
+    "track.rail_centre_distance": ("m", "distance between the rails' centres"),
+    "track.start": ("m", "chainage of the track's start"),
+    "track.heading": ("rad", "heading of the track's start"),
+    "track.max_cant": ("m", "largest cant accepted"),
+    "track.elements": ("", "alignment elements of the track"),
+    "track.irregularities.spectrum": ("", "irregularity spectrum"),
+    "track.irregularities.seed": ("1", "seed of the synthesised irregularities"),
+    "track.irregularities.wavelengths": ("m", "wavelength band of the irregularities"),
+    "track.irregularities.step": ("m", "sample spacing of the irregularities"),
+    "track.irregularities.start": ("m", "chainage of the first irregularity sample"),
+    "track.irregularities.length": ("m", "length of the irregularity record"),
+    "track.irregularities.file": ("", "measured irregularity file"),
 }
 
 

@@ -14,6 +14,7 @@ from pathlib import Path
 
 from ..tomlfile import read_toml
 from ..vehicle.description import CONNECTION, SECTIONS, builtin_vehicles, load_vehicle
+from ..vehicle.multibody_description import is_multibody
 from .markdown import code, heading, table, text_block, value_text
 
 STATUSES = ("sourced", "derived", "partly assumed", "assumed")
@@ -101,11 +102,15 @@ def render_data() -> str:
     parts = []
     for path in _data_files():
         name = vehicles.get(path.resolve())
-        if name is not None:
+        data = read_toml(path, path.name, ValueError)
+        if name is not None and is_multibody(data):
+            entries = list(_walk(data))
+            title = f"multibody vehicle description `{name}` (`{path.name}`)"
+        elif name is not None:
             entries = list(load_vehicle(name).entries())
             title = f"vehicle description `{name}` (`{path.name}`)"
         else:
-            entries = list(_walk(read_toml(path, path.name, ValueError)))
+            entries = list(_walk(data))
             title = f"parameter set `{path.name}`"
         if not entries:
             continue

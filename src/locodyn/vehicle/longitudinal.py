@@ -182,73 +182,34 @@ def _connections(vehicle: Vehicle):
     return tuple(position_connection), tuple(maps), max(len(c.groups.value) for c in connections.values())
 
 
-def build_longitudinal(vehicle: Vehicle, operation: Operation) -> SystemBuilder:
-    """Instances and connections of the longitudinal model of ``vehicle`` under ``operation``.
+def energy_terms(b: SystemBuilder, flows: dict, stores: dict):
+    """The energy balance's instances: an accumulating flow per ``flows`` entry and a store per
+    ``stores`` entry (name → long name); returns the two dicts of instances."""
+    return ({name: b.add(energy.FLOW_KIND, name, entries={"energy": [(name, "J", long)]})
+             for name, long in flows.items()},
+            {name: b.add(energy.STORE_KIND, name, entries={"energy": [(name, "J", long)]})
+             for name, long in stores.items()})
 
-    Every motor drives its wheelset (``motor.wheelset``) through a rigid or flexible drive;
-    wheelsets without a motor turn freely (``wheelset_rotation``).
+
+def add_traction(b: SystemBuilder, vehicle: Vehicle, operation: Operation, flows: dict, stores: dict,
+                 radii: list | None = None) -> dict:
+    """The traction circuit, its motors, the controller with its relays and each motor's drive,
+    connected among themselves and to the energy balance; returns {wheelset: drive}.
+
+    radii: each wheelset's rolling radius [m] (default the vehicle's). The drives' loads
+    (``contact_force``) and their kinetic energy are the caller's to connect.
     """
-    _check_topology(vehicle)
-    b = SystemBuilder()
     motors = vehicle.count("motor")
-    wheelsets = vehicle.count("wheelset")
     motor_names = [f"S{k + 1}" for k in range(motors)]
     groups = vehicle.per_instance("motor.field_group")
     position_connection, maps, branches = _connections(vehicle)
-
     circuit = b.add(traction_circuit.KIND, "circuit",
                     {"motors": motors, "groups": max(groups), "branches": branches,
                      "active_branches": max(maps[position_connection[0]]) + 1},
                     sizes={"motors": motors, "groups": max(groups), "branches": branches},
                     data=traction_circuit.topology_data([g - 1 for g in groups], maps[position_connection[0]]))
-    body = b.add(longitudinal_body.KIND, "locomotive", {"mass": vehicle["body.mass"]})
     driven = vehicle.per_instance("motor.wheelset")
-    radii = vehicle.per_instance("wheelset.radius")
-    drives = [_drive(b, vehicle, operation, w) for w in driven]
-    by_wheelset = {w: drive for w, drive in zip(driven, drives)}
-    for w in range(1, wheelsets + 1):  # unpowered wheelsets turn under their contact forces alone
-        if w not in by_wheelset:
-            by_wheelset[w] = b.add(wheelset_rotation.KIND, f"wheelset {w}", {
-                "inertia": vehicle.per_instance("wheelset.inertia")[w - 1], "wheel_radius": radii[w - 1],
-            }, coords={"wheelset": w})
-
-    contacts = []
-    for w in range(1, wheelsets + 1):
-        reference = reference_contact(vehicle, radii[w - 1])
-        for side in SIDES:
-            parameters = {
-                "reference_load": reference.normal_force, "reference_a": reference.a,
-                "reference_b": reference.b, "c11": reference.c11, "c22": reference.c22,
-                "c23": reference.c23, "shear_modulus": reference.shear_modulus,
-                "poisson_ratio": reference.poisson_ratio,
-                "relaxation_factor": relaxation_length_factor(reference.c11, reference.poisson_ratio),
-                "damping_time": vehicle["contact.tangential_damping_time"],
-                "static_friction": operation.static_friction, "creep_law": operation.creep_law,
-                "wheel_radius": radii[w - 1],
-            }
-            parameters |= {f"creep_setting_{k}": v for k, v in enumerate(operation.creep_settings)}
-            contacts.append(b.add(rolling_contact.KIND, f"wheel {w} {side}", parameters,
-                                  coords={"wheelset": w, "side": side}))
-    load_transfer = b.add(bogie_load_transfer.KIND, "load transfer", {
-        "static_axle_load": vehicle["body.mass"] * STANDARD_GRAVITY / wheelsets,
-        "carbody_mass": vehicle["body.carbody_mass"], "coupler_height": vehicle["body.coupler_height"],
-        "linkage_height": vehicle["body.traction_linkage_height"],
-        "carbody_centre_of_gravity_height": vehicle["body.carbody_centre_of_gravity_height"],
-        "pivot_distance": vehicle["body.bogie_pivot_distance"], "wheelbase": vehicle["body.bogie_wheelbase"],
-    }, data=np.zeros(2))
-    train = None
-    if operation.train is not None and operation.train.mass > 0.0:
-        t = operation.train
-        train = b.add(trailing_train.KIND, "train", {
-            "mass": t.mass, "coefficient_a": t.coefficient_a, "coefficient_b": t.coefficient_b,
-            "coefficient_c": t.coefficient_c, "grade": operation.grade, "creep_speed": CREEP_SPEED,
-            "coupler_stiffness": t.coupler_stiffness, "coupler_damping": t.coupler_damping,
-        })
-    resistance = b.add(running_resistance.KIND, "locomotive resistance", {
-        "mass": vehicle["body.mass"], "coefficient_a": vehicle["running_resistance.a"],
-        "coefficient_b": vehicle["running_resistance.b"], "coefficient_c": vehicle["running_resistance.c"],
-        "grade": operation.grade, "creep_speed": CREEP_SPEED,
-    })
+    drives = [_drive(b, vehicle, operation, w, radii) for w in driven]
     motor_instances = []
     for k in range(motors):
         parameters = {key: vehicle.per_instance(f"motor.{key}")[k] for key in (
@@ -281,16 +242,10 @@ def build_longitudinal(vehicle: Vehicle, operation: Operation) -> SystemBuilder:
         switching_loss="switching_loss",
         slip_protection=operation.slip_protection,
     ))
-    flows = {name: b.add(energy.FLOW_KIND, name, entries={"energy": [(name, "J", long)]})
-             for name, long in ENERGY_FLOWS.items()}
-    stores = {name: b.add(energy.STORE_KIND, name, entries={"energy": [(name, "J", long)]})
-              for name, long in ENERGY_STORES.items()}
-
-    # --- connections
     for k, motor in enumerate(motor_instances):
         b.connect(motor, "armature_current", (circuit, "armature_current", k))
         b.connect(motor, "field_current", (circuit, "field_current", k))
-        b.connect(motor, "speed", (by_wheelset[driven[k]], "motor_speed"))
+        b.connect(motor, "speed", (drives[k], "motor_speed"))
         b.connect(motor, "winding_loss", (flows["winding_loss"], "power"))
         b.connect(motor, "conversion_loss", (flows["conversion_loss"], "power"))
         b.connect(motor, "magnetic_energy", (stores["stored_energy"], "energy"))
@@ -309,6 +264,59 @@ def build_longitudinal(vehicle: Vehicle, operation: Operation) -> SystemBuilder:
         b.connect(drive, "gear_loss", (flows["gear_loss"], "power"))
         if drive.kind is flexible_drive.KIND:
             b.connect(drive, "elastic_energy", (stores["stored_energy"], "energy"))
+    return dict(zip(driven, drives))
+
+
+def build_longitudinal(vehicle: Vehicle, operation: Operation) -> SystemBuilder:
+    """Instances and connections of the longitudinal model of ``vehicle`` under ``operation``.
+
+    Every motor drives its wheelset (``motor.wheelset``) through a rigid or flexible drive;
+    wheelsets without a motor turn freely (``wheelset_rotation``).
+    """
+    _check_topology(vehicle)
+    b = SystemBuilder()
+    wheelsets = vehicle.count("wheelset")
+    flows, stores = energy_terms(b, ENERGY_FLOWS, ENERGY_STORES)
+    body = b.add(longitudinal_body.KIND, "locomotive", {"mass": vehicle["body.mass"]})
+    by_wheelset = add_traction(b, vehicle, operation, flows, stores)
+    radii = vehicle.per_instance("wheelset.radius")
+    for w in range(1, wheelsets + 1):  # unpowered wheelsets turn under their contact forces alone
+        if w not in by_wheelset:
+            by_wheelset[w] = b.add(wheelset_rotation.KIND, f"wheelset {w}", {
+                "inertia": vehicle.per_instance("wheelset.inertia")[w - 1], "wheel_radius": radii[w - 1],
+            }, coords={"wheelset": w})
+
+    contacts = []
+    for w in range(1, wheelsets + 1):
+        reference = reference_contact(vehicle, radii[w - 1])
+        for side in SIDES:
+            parameters = {
+                "reference_load": reference.normal_force, "reference_a": reference.a,
+                "reference_b": reference.b, "c11": reference.c11, "c22": reference.c22,
+                "c23": reference.c23, "shear_modulus": reference.shear_modulus,
+                "poisson_ratio": reference.poisson_ratio,
+                "relaxation_factor": relaxation_length_factor(reference.c11, reference.poisson_ratio),
+                "damping_time": vehicle["contact.tangential_damping_time"],
+                "static_friction": operation.static_friction, "creep_law": operation.creep_law,
+                "wheel_radius": radii[w - 1],
+            }
+            parameters |= {f"creep_setting_{k}": v for k, v in enumerate(operation.creep_settings)}
+            contacts.append(b.add(rolling_contact.KIND, f"wheel {w} {side}", parameters,
+                                  coords={"wheelset": w, "side": side}))
+    load_transfer = b.add(bogie_load_transfer.KIND, "load transfer", {
+        "static_axle_load": vehicle["body.mass"] * STANDARD_GRAVITY / wheelsets,
+        "carbody_mass": vehicle["body.carbody_mass"], "coupler_height": vehicle["body.coupler_height"],
+        "linkage_height": vehicle["body.traction_linkage_height"],
+        "carbody_centre_of_gravity_height": vehicle["body.carbody_centre_of_gravity_height"],
+        "pivot_distance": vehicle["body.bogie_pivot_distance"], "wheelbase": vehicle["body.bogie_wheelbase"],
+    }, data=np.zeros(2))
+    train = add_train(b, operation, flows, stores)
+    resistance = b.add(running_resistance.KIND, "locomotive resistance", {
+        "mass": vehicle["body.mass"], "coefficient_a": vehicle["running_resistance.a"],
+        "coefficient_b": vehicle["running_resistance.b"], "coefficient_c": vehicle["running_resistance.c"],
+        "grade": operation.grade, "creep_speed": CREEP_SPEED,
+    })
+
     for w, wheelset in by_wheelset.items():
         b.connect(wheelset, "contact_force", (contacts[2 * (w - 1)], "force"), (contacts[2 * (w - 1) + 1], "force"))
         b.connect(wheelset, "kinetic_energy", (stores["kinetic_energy"], "energy"))
@@ -332,21 +340,35 @@ def build_longitudinal(vehicle: Vehicle, operation: Operation) -> SystemBuilder:
         b.connect(train, "locomotive_speed", (body, "speed"))
         b.connect(train, "locomotive_distance", (body, "distance"))
         b.connect(train, "locomotive_force", (body, "external_force"))
-        b.connect(train, "resistance_work", (flows["running_resistance_work"], "power"))
-        b.connect(train, "coupler_damping_loss", (flows["coupler_damping_loss"], "power"))
-        b.connect(train, "kinetic_energy", (stores["kinetic_energy"], "energy"))
-        b.connect(train, "potential_energy", (stores["potential_energy"], "energy"))
-        b.connect(train, "elastic_energy", (stores["stored_energy"], "energy"))
     return b
+
+
+def add_train(b: SystemBuilder, operation: Operation, flows: dict, stores: dict):
+    """The trailing train, if the operation has one, with its energy terms connected; the caller
+    connects it to the locomotive (speed, distance, force)."""
+    if operation.train is None or operation.train.mass <= 0.0:
+        return None
+    t = operation.train
+    train = b.add(trailing_train.KIND, "train", {
+        "mass": t.mass, "coefficient_a": t.coefficient_a, "coefficient_b": t.coefficient_b,
+        "coefficient_c": t.coefficient_c, "grade": operation.grade, "creep_speed": CREEP_SPEED,
+        "coupler_stiffness": t.coupler_stiffness, "coupler_damping": t.coupler_damping,
+    })
+    b.connect(train, "resistance_work", (flows["running_resistance_work"], "power"))
+    b.connect(train, "coupler_damping_loss", (flows["coupler_damping_loss"], "power"))
+    b.connect(train, "kinetic_energy", (stores["kinetic_energy"], "energy"))
+    b.connect(train, "potential_energy", (stores["potential_energy"], "energy"))
+    b.connect(train, "elastic_energy", (stores["stored_energy"], "energy"))
+    return train
 
 
 _REDUCED_CACHE: dict = {}
 
 
-def _drive(b: SystemBuilder, vehicle: Vehicle, operation: Operation, wheelset: int):
+def _drive(b: SystemBuilder, vehicle: Vehicle, operation: Operation, wheelset: int, radii=None):
     """The drive of one wheelset, rigid or flexible."""
     w = wheelset - 1
-    radius = vehicle.per_instance("wheelset.radius")[w]
+    radius = (radii or vehicle.per_instance("wheelset.radius"))[w]
     label = f"drive {wheelset}"
     coords = {"wheelset": wheelset}
     if operation.drive == "rigid":
