@@ -27,7 +27,7 @@ from numba import njit
 from ..constants import SIDES
 from ..contact.geometry import CONTACT_QUANTITIES, N_QUANTITIES
 from ..contact.hertz import HertzTable, hertz_from_approach_kernel
-from ..contact.tables import interpolate_contacts, unpack_table
+from ..contact.tables import interpolate_contacts, slot_weight, unpack_table
 from ..contact.creep import SETTINGS_SIZE
 from ..contact.wheel_rail import MINIMUM_SIZE, contact_frame, tangential_contact
 from ..mechanics.track_frame import cross, rotation
@@ -37,6 +37,7 @@ from .rigid_body import M, N_MOTION
 
 SLOTS = 2
 CONFORMAL_FLOOR = 0.1  # smallest lateral curvature sum over the rolling one (see _wheel)
+SLOT_FADE_WIDTH = 0.5e-3  # [m] lateral range over which a contact point fades in or out (5 grid steps)
 POINTS = 2 * SLOTS
 Q = columns(name for name, _, _ in CONTACT_QUANTITIES)
 PARAMETERS = (
@@ -175,6 +176,8 @@ def _wheel(i, side, y, dydt, s, p, l, x, d, hertz, table, contacts, rest, r):
         elastic = 0.4 * normal * approach if normal > 0.0 else 0.0
         damping = normal * p[i, P.normal_damping] * approach_rate
         normal = max(normal + damping, 0.0)
+        # a point that appears or vanishes in the table (a gap minimum merging) fades in or out
+        weight, weight_slope = slot_weight(table, lateral, side, k, SLOT_FADE_WIDTH)
         ex, ey, ez, tx, ty, tz, nx, ny, nz = contact_frame(angle, sign, yaw)
         nx -= rail_slope * nz  # the rail's longitudinal slope tilts the normal
         # contact point from the centre of gravity; ahead by r dz/ds on a sloping rail
@@ -189,7 +192,12 @@ def _wheel(i, side, y, dydt, s, p, l, x, d, hertz, table, contacts, rest, r):
         rolling = 0.5 * (abs(wheel_spin * radius) + abs(vx * ex + vy * ey))
         # out of contact the creep states follow the point's kinematics, faded in from where
         # the table first reports the point (its largest separation), so nothing jumps
-        fade = min(max(1.0 - gap / p[i, P.max_separation], 0.0), 1.0) ** 2
+        fade = weight * min(max(1.0 - gap / p[i, P.max_separation], 0.0), 1.0) ** 2
+        # the fading point's patch shrinks with it, so its relaxation length meets that of an
+        # absent point (MINIMUM_SIZE) where it vanishes
+        normal *= weight
+        a *= weight
+        b *= weight
         fx, fy, mz, rx, ry, rs, _ = tangential_contact(
             int(p[i, P.creep_law]), settings, a, b, normal, y[state], y[state + 1], y[state + 2],
             fade * slip_x, fade * slip_y, fade * spin_slip, rolling, p[i, P.relaxation_factor],
@@ -222,8 +230,11 @@ def _wheel(i, side, y, dydt, s, p, l, x, d, hertz, table, contacts, rest, r):
         s[l[i, L.position_rail] + point] = c[Q.rail_lateral_position]
         s[l[i, L.contact_angle] + point] = angle
         s[l[i, L.slip_loss]] -= fx * slip_x + fy * slip_y + mz * spin_slip
-        s[l[i, L.contact_loss]] += damping * approach_rate if normal > 0.0 else 0.0
-        s[l[i, L.elastic_energy]] += elastic
+        # the fading weight changes the stored energy w·E without work: counted as a (signed) loss
+        lateral_rate = vy - speed * rail_heading
+        s[l[i, L.contact_loss]] += (weight * damping * approach_rate if normal > 0.0 else 0.0) \
+            - elastic * weight_slope * lateral_rate
+        s[l[i, L.elastic_energy]] += weight * elastic
     f, q = l[i, L.force], l[i, L.moment]
     s[f] += fsum_x
     s[f + 1] += fsum_y

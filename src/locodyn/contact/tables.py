@@ -10,7 +10,10 @@ separations cross (the contact proper is the slot with the smallest separation, 
 points).  Where a slot's contact appears or vanishes between two grid points (its separation
 passes ``max_separation``, or the gap minimum merges away), the table stores the y of that
 transition, found by bisection at build time; on either side of it the kernel extrapolates
-linearly from its own end of the interval and never blends across.  Absent slots are NaN.
+linearly from its own end of the interval and never blends across.  Where the contact proper
+jumps (a kink: every slot's quantities and the wheelset's roll change slope there), the two
+end lines of the interval are blended close around the kink, so the slots that go on through
+it stay continuous.  Absent slots are NaN.
 
 Interpolation.  Inside an occupied interval each quantity is a cubic Hermite polynomial whose
 node slopes are those of scipy's monotone ``PchipInterpolator`` fitted to that slot's run of
@@ -85,6 +88,24 @@ def _hermite(p0, m0, p1, m1, h, t):
             + (-2.0 * t3 + 3.0 * t2) * p1 + (t3 - t2) * h * m1)
 
 
+KINK_BLEND = 0.1
+"""Half-width of the blend between the two end lines at a kink, as a fraction of the kink's
+distance to the nearer end of its interval."""
+
+
+@njit(cache=True)
+def _joined(p0, m0, p1, m1, y0, h, kink, y):
+    """Value at y of the lines from the ends of an interval [y0, y0 + h], each exact on its side
+    of ``kink``, blended linearly close around it so the value stays continuous."""
+    left = p0 + m0 * (y - y0)
+    right = p1 + m1 * (y - y0 - h)
+    half = KINK_BLEND * min(kink - y0, y0 + h - kink)
+    if not half > 0.0:
+        return left if y < kink else right
+    u = min(max((y - kink + half) / (2.0 * half), 0.0), 1.0)
+    return left + u * (right - left)
+
+
 @njit(cache=True)
 def _layer(arrays, j, y, i, t, out):
     """Interpolate yaw layer j at y (interval i, fraction t) into out[side, slot, quantity]."""
@@ -100,8 +121,16 @@ def _layer(arrays, j, y, i, t, out):
         for k in range(n_slots):
             left = not np.isnan(values[j, i, s, k, 0])
             right = not np.isnan(values[j, i + 1, s, k, 0])
-            switch = arrays.transitions[j, i, s, k] if np.isnan(kink) else kink
-            if np.isnan(switch):
+            own = arrays.transitions[j, i, s, k]
+            switch = own if np.isnan(kink) else kink
+            if np.isnan(own) and not np.isnan(kink) and left and right:
+                # the contact proper jumps to another slot here: this slot's point only changes
+                # slope, so the two end lines are blended at the kink (C⁰)
+                for q in range(n_q):
+                    out[s, k, q] = _joined(values[j, i, s, k, q], slopes[j, i, s, k, q],
+                                           values[j, i + 1, s, k, q], slopes[j, i + 1, s, k, q],
+                                           y_i, h, kink, y)
+            elif np.isnan(switch):
                 if left and right:
                     for q in range(n_q):
                         out[s, k, q] = _hermite(values[j, i, s, k, q], slopes[j, i, s, k, q],
@@ -125,7 +154,7 @@ def _layer(arrays, j, y, i, t, out):
 
 @njit(cache=True)
 def _wheelset_layer(arrays, j, y, i, t, out):
-    """Roll angle and vertical displacement of yaw layer j (one-sided at a kink)."""
+    """Roll angle and vertical displacement of yaw layer j (end lines blended at a kink)."""
     wv = arrays.wheelset_values
     ws = arrays.wheelset_slopes
     h = arrays.grid[1]
@@ -134,10 +163,8 @@ def _wheelset_layer(arrays, j, y, i, t, out):
     for m in range(2):
         if np.isnan(kink):
             out[m] = _hermite(wv[j, i, m], ws[j, i, m], wv[j, i + 1, m], ws[j, i + 1, m], h, t)
-        elif y < kink:
-            out[m] = wv[j, i, m] + ws[j, i, m] * (y - y_i)
         else:
-            out[m] = wv[j, i + 1, m] + ws[j, i + 1, m] * (y - y_i - h)
+            out[m] = _joined(wv[j, i, m], ws[j, i, m], wv[j, i + 1, m], ws[j, i + 1, m], y_i, h, kink, y)
 
 
 @njit(cache=True)
@@ -195,6 +222,45 @@ def interpolate_contacts(arrays, lateral_displacement, yaw_angle, contacts, whee
         for m in range(2):
             wheelset[m] += w * (other_ws[m] - wheelset[m])
     return 1 if (out_y or out_psi) else 0
+
+
+@njit(cache=True)
+def slot_weight(arrays, lateral_displacement, side, slot, width):
+    """(w [1], dw/dy [1/m]): how much of a slot's contact counts at lateral displacement y.
+
+    A slot whose contact point appears or vanishes at some y (its gap minimum merging into a
+    neighbour's, or passing the largest separation) would switch its force on or off there;
+    w rises from 0 at that y to 1 at ``width`` [m] from it (smoothstep 3u² − 2u³, C¹), so
+    the contact's force fades in and out instead (at a merge the neighbour, at the same place
+    and gap, carries on). 1 away from any such y; yaw layer 0 (the tables are built at zero
+    yaw)."""
+    grid = arrays.grid
+    n_y = int(grid[2])
+    h = grid[1]
+    values = arrays.values
+    y = lateral_displacement
+    i, _, _ = _locate(grid[0], h, n_y, y)
+    reach = int(width / h) + 1
+    nearest = np.inf
+    direction = 0.0
+    for ii in range(max(i - reach, 0), min(i + reach, n_y - 2) + 1):
+        left = not np.isnan(values[0, ii, side, slot, 0])
+        right = not np.isnan(values[0, ii + 1, side, slot, 0])
+        if left == right:
+            continue
+        at = arrays.transitions[0, ii, side, slot]
+        if np.isnan(at):
+            at = arrays.kinks[0, ii]
+        if np.isnan(at):
+            at = grid[0] + (ii + 0.5) * h
+        distance = abs(y - at)
+        if distance < nearest:
+            nearest = distance
+            direction = 1.0 if y >= at else -1.0
+    if not nearest < width:
+        return 1.0, 0.0
+    u = nearest / width
+    return u * u * (3.0 - 2.0 * u), direction * 6.0 * u * (1.0 - u) / width
 
 
 def pack_table(arrays: ContactTableArrays) -> np.ndarray:
