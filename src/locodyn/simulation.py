@@ -25,7 +25,8 @@ from .system.assembler import System
 from .system.codegen import Compiled, compile_system, fill_linear_block, userdata
 from .solver.equilibrium import steady_state
 from .vehicle.longitudinal import FlexibleDriveChoice, Operation, TrainData, build_longitudinal
-from .vehicle.multibody import TrackRun, build_multibody, follow_rails, rail_irregularities, steady_state_problem
+from .vehicle.multibody import (TrackRun, build_multibody, follow_rails, rail_irregularities, speed_holds,
+                                steady_state_problem)
 
 ABSOLUTE_TOLERANCE_FACTOR = 100.0  # atol_i = factor · rtol · typical scale of state i
 
@@ -168,11 +169,15 @@ def initial_state(scenario: Scenario, system: System, compiled: Compiled, data) 
     rails = rail_irregularities(system)
     measured = rails.copy()
     rails[:] = 0.0  # the steady state on the ideal track, then placed onto the real rails
+    hold = speed_holds(system)
+    held = hold.copy()
+    hold[:] = 1.0  # rolling steadily at the start speed, whatever then drives or brakes it
     try:
         y = steady_state(compiled.rhs, data, y0, unknowns, equations, scales, rate_scales,
                          describe=system.describe_state)
     finally:
         rails[:] = measured
+        hold[:] = held
     follow_rails(system, y)
     return y
 

@@ -6,8 +6,60 @@ import numpy as np
 import xarray as xr
 
 
+def is_multibody(ds: xr.Dataset) -> bool:
+    return str(ds.attrs.get("model", "")).startswith("multibody")
+
+
+def _run_figures(ds: xr.Dataset) -> dict:
+    return {
+        "complete": bool(ds.attrs.get("complete", 1)),
+        "message": ds.attrs.get("message", ""),
+        "simulated_time": float(ds.time[-1]),
+        "final_speed": float(ds.speed[-1]),
+        "final_distance": float(ds.distance[-1]),
+        "wall_time": float(ds.attrs.get("wall_time", float("nan"))),
+        "compile_time": float(ds.attrs.get("compile_time", float("nan"))),
+        "real_time_factor": float(ds.attrs.get("real_time_factor", float("nan"))),
+        "safe_envelope": ds.attrs.get("safe_envelope", "kept"),
+        "envelope_violations": [v for v in ds.attrs.get("envelope_violations", "").splitlines() if v],
+        "protection_events": [v for v in ds.attrs.get("protection_events", "").splitlines() if v],
+    }
+
+
+FLANGE_ANGLE = 0.5
+"""[rad] a contact angle above this (about 29°) is on the flange, not the tread."""
+
+
+def summarize_multibody(ds: xr.Dataset) -> dict:
+    """Key figures of a multibody run (SI units): the largest wheel-rail forces and quotients as
+    sampled (unfiltered; the EN 14363 evaluation filters and averages them), the wheelsets'
+    lateral excursion and whether any wheel ran on its flange."""
+    figures = _run_figures(ds)
+    static = ds.wheel_vertical_force.isel(time=0)
+    unloading = 1.0 - ds.wheel_vertical_force / static
+    angle = ds.contact_angle.where(ds.contact_force_normal > 0.0)
+    figures.update({
+        "start_position": float(ds.distance[0]),
+        "peak_wheel_lateral_force": float(np.abs(ds.wheel_lateral_force).max()),
+        "peak_derailment_quotient": float(ds.derailment_quotient.where(np.isfinite(ds.derailment_quotient)).max()),
+        "peak_track_shift_force": float(np.abs(ds.track_shift_force).max()),
+        "peak_wheel_unloading": float(unloading.max()),
+        "peak_lateral_displacement": float(np.abs(ds.wheelset_lateral_displacement).max()),
+        "flange_contact": bool((angle > FLANGE_ANGLE).any()),
+        "peak_wheel_vertical_force": float(ds.wheel_vertical_force.max()),
+    })
+    if "armature_current" in ds:
+        figures["peak_armature_current"] = max(float(np.abs(ds.armature_current).max()),
+                                               float(ds.attrs.get("peak_armature_current", 0.0)))
+    if "coupler_force" in ds:
+        figures["peak_coupler_force"] = float(ds.coupler_force.max())
+    return figures
+
+
 def summarize(ds: xr.Dataset) -> dict:
     """Key figures of a run as plain Python values (SI units)."""
+    if is_multibody(ds):
+        return summarize_multibody(ds)
     effort = ds.contact_force_longitudinal.sum(["wheelset", "side"])
     slip = ds.macro_slip.max("side")
     slipped = bool(slip.any())
@@ -17,12 +69,7 @@ def summarize(ds: xr.Dataset) -> dict:
         wheelsets = [int(w) for w in ds.wheelset.values[slip.isel(time=index).values.astype(bool)]]
         first = {"time": float(ds.time[index]), "distance": float(ds.distance[index]),
                  "wheelsets": wheelsets}
-    return {
-        "complete": bool(ds.attrs.get("complete", 1)),
-        "message": ds.attrs.get("message", ""),
-        "simulated_time": float(ds.time[-1]),
-        "final_speed": float(ds.speed[-1]),
-        "final_distance": float(ds.distance[-1]),
+    return _run_figures(ds) | {
         # the samples' peaks, or the integrator's between them (its relays see every step)
         "peak_armature_current": max(float(np.abs(ds.armature_current).max()),
                                      float(ds.attrs.get("peak_armature_current", 0.0))),
@@ -34,16 +81,47 @@ def summarize(ds: xr.Dataset) -> dict:
         "first_slip": first,
         "slip_time_fraction": {int(w): float(slip.sel(wheelset=w).mean()) for w in ds.wheelset.values},
         "peak_slip_velocity": float(np.abs(ds.slip_velocity).max()),
-        "wall_time": float(ds.attrs.get("wall_time", float("nan"))),
-        "compile_time": float(ds.attrs.get("compile_time", float("nan"))),
-        "real_time_factor": float(ds.attrs.get("real_time_factor", float("nan"))),
-        "safe_envelope": ds.attrs.get("safe_envelope", "kept"),
-        "envelope_violations": [v for v in ds.attrs.get("envelope_violations", "").splitlines() if v],
-        "protection_events": [v for v in ds.attrs.get("protection_events", "").splitlines() if v],
     }
 
 
+def _closing_lines(s: dict) -> list[str]:
+    lines = []
+    if s["envelope_violations"]:
+        lines.append("SAFE ENVELOPE LEFT    " + "\n                      ".join(s["envelope_violations"]))
+    lines.append(
+        f"wall time             {s['wall_time']:8.2f} s  (real-time factor {s['real_time_factor']:.2g}; "
+        f"set-up and compile {s['compile_time']:.1f} s apart)"
+    )
+    return lines
+
+
+def format_multibody_summary(ds: xr.Dataset) -> str:
+    s = summarize_multibody(ds)
+    lines = [
+        f"simulated {s['simulated_time']:.2f} s"
+        + ("" if s["complete"] else f"  INCOMPLETE: {s['message']}"),
+        f"final speed           {s['final_speed'] * 3.6:8.1f} km/h at {s['final_distance']:.0f} m "
+        f"(started at {s['start_position']:.0f} m)",
+    ]
+    if "peak_armature_current" in s:
+        lines.append(f"peak motor current    {s['peak_armature_current']:8.0f} A")
+    if "peak_coupler_force" in s:
+        lines.append(f"peak coupler force    {s['peak_coupler_force'] / 1e3:8.1f} kN")
+    lines += [
+        f"peak wheel Y          {s['peak_wheel_lateral_force'] / 1e3:8.1f} kN   (sampled, unfiltered)",
+        f"peak wheel Q          {s['peak_wheel_vertical_force'] / 1e3:8.1f} kN",
+        f"peak Y/Q              {s['peak_derailment_quotient']:8.2f}",
+        f"peak ΣY per wheelset  {s['peak_track_shift_force'] / 1e3:8.1f} kN",
+        f"peak wheel unloading  {100 * s['peak_wheel_unloading']:8.0f} % of the start's wheel load",
+        f"wheelset lateral      {s['peak_lateral_displacement'] * 1e3:8.1f} mm at most; "
+        + ("flange contact" if s["flange_contact"] else "tread contact only"),
+    ]
+    return "\n".join(lines + _closing_lines(s))
+
+
 def format_summary(ds: xr.Dataset) -> str:
+    if is_multibody(ds):
+        return format_multibody_summary(ds)
     s = summarize(ds)
     lines = [
         f"simulated {s['simulated_time']:.2f} s"
@@ -72,10 +150,4 @@ def format_summary(ds: xr.Dataset) -> str:
         lines.append(f"wheel-slip relay      picked up {len(slip_relay)} times, first {slip_relay[0].split(':')[0]}")
     lines += [f"protection            {line}" for line in s["protection_events"]
               if "wheel-slip relay" not in line]
-    if s["envelope_violations"]:
-        lines.append("SAFE ENVELOPE LEFT    " + "\n                      ".join(s["envelope_violations"]))
-    lines.append(
-        f"wall time             {s['wall_time']:8.2f} s  (real-time factor {s['real_time_factor']:.0f}; "
-        f"set-up and compile {s['compile_time']:.1f} s apart)"
-    )
-    return "\n".join(lines)
+    return "\n".join(lines + _closing_lines(s))

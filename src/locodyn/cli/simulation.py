@@ -120,13 +120,22 @@ def scenarios():
     typer.echo("\n\n".join(entries))
 
 
+def run_facts(parsed) -> str:
+    """The model, drive train, rail and program of a scenario in a few words."""
+    model = (f"multibody {parsed.vehicle}, {parsed.start.speed:g} m/s start"
+             + (" held" if parsed.start.hold_speed else "")) if parsed.model == "multibody" else "longitudinal"
+    rail = f"{parsed.rail.condition or 'explicit'} rail"
+    if parsed.program is None:
+        return f"{model}, {rail}, unpowered"
+    return f"{model}, {parsed.drivetrain} drive train, {rail}, program {parsed.program.mode}"
+
+
 def format_scenario_entry(name: str, parsed, width: int = 100) -> str:
     """The name, then the whole description wrapped beside it, then the run's key figures."""
     indent = " " * (SCENARIO_NAME_COLUMN + 1)
     # the TOML text breaks lines where its author did; paragraphs are blank-line separated
     paragraphs = [" ".join(p.split()) for p in parsed.description.split("\n\n") if p.strip()]
-    facts = (f"{parsed.duration:g} s, {parsed.drivetrain} drive train, "
-             f"{parsed.rail.condition or 'explicit'} rail, program {parsed.program.mode}")
+    facts = f"{parsed.duration:g} s, {run_facts(parsed)}"
     lines = []
     for paragraph in paragraphs + [f"({facts})"]:
         lines += textwrap.wrap(paragraph, width=width, initial_indent=indent, subsequent_indent=indent,
@@ -147,4 +156,4 @@ def validate(file: str = typer.Argument(..., help="scenario TOML file")):
         assemble(parsed)
     except ValueError as exc:
         fail(str(exc))
-    typer.echo(f"{file}: valid ({parsed.duration:g} s, program {parsed.program.mode})")
+    typer.echo(f"{file}: valid ({parsed.duration:g} s, {run_facts(parsed)})")

@@ -247,7 +247,8 @@ def _wheel(i, side, y, dydt, s, p, l, x, d, hertz, table, contacts, rest, r):
     s[l[i, L.wheel_vertical_force] + side] = fsum_z
     s[l[i, L.derailment_quotient] + side] = (-sign * fsum_y / fsum_z if fsum_z > 0.0
                                              else -sign * fsum_y * math.inf if fsum_y != 0.0 else 0.0)
-    edge = min(lateral - p[i, P.table_start], p[i, P.table_end] - lateral)
+    # the left wheel's flange climbs its rail as the wheelset moves left (y > 0), the right's as it moves right
+    edge = p[i, P.table_end] - lateral if side == 0 else lateral - p[i, P.table_start]
     return edge, p[i, P.lift_limit] - lowest_gap
 
 

@@ -335,6 +335,16 @@ def steady_state_problem(system, run: TrackRun):
             equations.append(o)
             scales.append(1e-3)
             rate_scales.append(1e-3)
+        elif kind == "trailing_train":
+            y0[o + 1] = run.initial_speed
+            if rolling:  # the coupler stretched to pull the train at its resistance
+                unknowns.append(o)
+                equations.append(o + 1)
+                scales.append(1e-3)
+                rate_scales.append(1e-3)
+        elif kind == "flexible_drive" and rolling:
+            raise VehicleError("a multibody run from a start speed with flexible drives is not "
+                               "available: start from standstill, or use drivetrain = \"rigid\"")
         elif kind in ("rigid_drive", "wheelset_rotation"):
             radius = instance.parameters["wheel_radius"]
             y0[o] = run.initial_speed / radius
@@ -352,6 +362,12 @@ def rail_irregularities(system) -> np.ndarray:
     track = system.table("rigid_body").d
     first, samples = int(track[11]), int(track[2])
     return track[first:first + 8 * samples]
+
+
+def speed_holds(system) -> np.ndarray:
+    """A view of the bodies' hold_speed flags inside the system (1 holds the reference's speed)."""
+    bodies = system.table("rigid_body")
+    return bodies.p[:, rigid_body.P.hold_speed]
 
 
 def follow_rails(system, y: np.ndarray) -> None:
