@@ -164,7 +164,8 @@ def test_characteristic_prints_the_table_and_writes_the_figure(tmp_path):
 
 def test_scenarios_lists_the_builtins_with_their_whole_description():
     """Every built-in scenario, its description complete (not cut after its first line) and
-    wrapped to the terminal, with duration and drive train."""
+    wrapped to the terminal, with duration, model and drive train (or unpowered)."""
+    from locodyn.cli.simulation import run_facts
     from locodyn.scenario import builtin_scenarios, load_scenario
 
     result = CliRunner().invoke(app, ["scenarios"], env={"COLUMNS": "80"})
@@ -176,7 +177,9 @@ def test_scenarios_lists_the_builtins_with_their_whole_description():
         parsed, _ = load_scenario(entry.split()[0])
         assert len(parsed.description.strip().splitlines()) > 1  # else this proves nothing
         assert " ".join(parsed.description.split()) in " ".join(entry.split())
-        assert f"({parsed.duration:g} s, {parsed.drivetrain} drive train" in " ".join(entry.split())
+        assert f"({parsed.duration:g} s, {run_facts(parsed)})" in " ".join(entry.split())
+        facts = "drive train" if parsed.program is not None else "unpowered"
+        assert facts in run_facts(parsed)
 
 
 # --- bad input: a clear message, non-zero exit, nothing written --------------------------------
