@@ -37,7 +37,10 @@ def ellipses(draw):
     ratio = 10.0 ** draw(st.floats(min_value=-math.log10(MAX_AXIS_RATIO),
                                    max_value=math.log10(MAX_AXIS_RATIO)))
     b = min(1.0, a * ratio)
-    return a, b if b > 0.0 else a
+    # a product in the subnormal range keeps few digits: its ratio may land just past 1:1e4
+    if not (b > 0.0 and max(a, b) / min(a, b) <= MAX_AXIS_RATIO):
+        b = a
+    return a, b
 
 
 FASTSIM_OPTIONS = st.fixed_dictionaries({
