@@ -23,7 +23,7 @@ from .scenario import Scenario, ScenarioError, load_scenario, parse_scenario
 from .solver.segments import integrate, warm_up
 from .system.assembler import System
 from .system.codegen import Compiled, compile_system, fill_linear_block, userdata
-from .solver.equilibrium import steady_state
+from .solver.equilibrium import EquilibriumError, steady_state
 from .vehicle.longitudinal import FlexibleDriveChoice, Operation, TrainData, build_longitudinal
 from .vehicle.multibody import (TrackRun, build_multibody, follow_rails, rail_irregularities, speed_holds,
                                 steady_state_problem)
@@ -175,6 +175,11 @@ def initial_state(scenario: Scenario, system: System, compiled: Compiled, data) 
     try:
         y = steady_state(compiled.rhs, data, y0, unknowns, equations, scales, rate_scales,
                          describe=system.describe_state)
+    except EquilibriumError as error:
+        raise EquilibriumError(
+            f"start: the vehicle does not settle at start.speed = {scenario.start.speed:g} m/s at "
+            f"chainage {scenario.start_position():g} m: {error}; start on straight track before the "
+            f"curve (the run then enters it), or at a lower speed") from None
     finally:
         rails[:] = measured
         hold[:] = held

@@ -13,8 +13,9 @@ import numpy as np
 from scipy.optimize import root
 
 
-class EquilibriumError(RuntimeError):
-    """No steady state found; the message says how far the rates stayed from zero."""
+class EquilibriumError(ValueError):
+    """No steady state found; the message says how far the rates stayed from zero (a
+    ValueError: the scenario asks for a start the model cannot settle into)."""
 
 
 def steady_state(rhs, userdata, y0, unknowns, equations, scales, rate_scales, t=0.0,
@@ -44,7 +45,7 @@ def steady_state(rhs, userdata, y0, unknowns, equations, scales, rate_scales, t=
     if not worst <= tolerance:
         index = int(equations[np.argmax(np.abs(residual(solution.x)))])
         where = describe(index) if describe is not None else f"state {index}"
-        raise EquilibriumError(f"no steady state found ({solution.message.strip()}): the rate of "
+        raise EquilibriumError(f"no steady state found ({' '.join(solution.message.split())}): the rate of "
                                f"{where} stays at {worst:.3g} of its scale")
     y[unknowns] = solution.x * scale
     return y
