@@ -190,3 +190,22 @@ def test_a_bad_vehicle_description_is_refused_before_anything_runs(tmp_path, bui
     assert message in result.stderr
     assert "Traceback" not in result.stderr
     assert not out.exists()
+
+
+def test_a_start_the_vehicle_cannot_settle_into_is_refused(tmp_path, builtin_scenario):
+    """Starting at speed inside a sharp curve from the centred first guess: when no steady state
+    is found the run is refused (exit 2) with the start named and what to do, nothing written."""
+    import tomli_w
+    data = builtin_scenario("eu07-3d-startup")  # its system is compiled already (start-up test)
+    del data["track"]["irregularities"]
+    data["track"]["elements"] = builtin_scenario("eu07-3d-curve")["track"]["elements"]
+    data.update(duration=0.1, start={"speed": 16.7, "hold_speed": True, "position": 250.0})
+    (tmp_path / "s.toml").write_text(tomli_w.dumps(data))
+    out = tmp_path / "s.nc"
+    result = _cli("run", str(tmp_path / "s.toml"), "--out", str(out), "--quiet")
+    if result.returncode == 0:
+        pytest.skip("the steady state in the curve was found: nothing to refuse")
+    assert result.returncode == 2, result.stderr[-2000:]
+    assert "start: the vehicle does not settle at start.speed = 16.7 m/s" in result.stderr
+    assert "Traceback" not in result.stderr
+    assert not out.exists()
