@@ -1,0 +1,164 @@
+r"""Linearisation of an assembled multibody system about its steady state at a held speed.
+
+The vehicle runs at speed V on the ideal track (no irregularities) at the scenario's start
+position: straight track, or a constant curve (the steady state then includes the curving
+equilibrium). With the speed held, V is a parameter, and the perturbation equations are
+
+.. math:: \dot{\delta y} = A\,\delta y, \qquad A = \partial f/\partial y\,|_{y_s(V)}
+
+over the dynamic states: every state but the energy quadratures (outputs, nothing reads them),
+the carbody's arc length σ (the track is uniform along it, so σ is a neutral coordinate) and its
+speed V (held), and a body coordinate that is not a state of its own (a wheelset's pitch, whose
+rotation is its drive's spin, and that pitch's rate). The creep states are linearised where the
+wheels roll, at the steady creepages of speed V (transient creep, so the creep forces' lag at
+the relaxation length is part of A).
+
+A is the system's compiled Jacobian (column-coloured forward differences with the relative step
+√ε of :mod:`locodyn.system.codegen`), or central differences with a chosen relative step; the
+step-size study :func:`jacobian_step_study` shows the eigenvalues converging.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..simulation import Simulation, build, resolve_scenario, track_run
+from ..solver.equilibrium import EquilibriumError, steady_state
+from ..vehicle.multibody import rail_irregularities, steady_state_problem
+from ._checks import checked
+from .errors import EvaluationError
+
+__all__ = ["LinearModel", "Linearisation", "dynamic_states", "jacobian_step_study", "prepare"]
+
+CENTRAL_STEP = 1e-6  # relative to each state's typical scale (study: jacobian_step_study)
+
+
+def dynamic_states(system) -> np.ndarray:
+    """Indices of the states that take part in the linear dynamics (see the module's rule)."""
+    drop = set(np.flatnonzero(system.quadrature).tolist())
+    for instance in system.instances:
+        if instance.kind.name != "rigid_body":
+            continue
+        o, p = instance.state_offset, instance.parameters
+        if p["reference"] > 0.5:
+            drop.add(o)  # σ
+            if p["hold_speed"] > 0.5:
+                drop.add(o + 6)  # V, a parameter
+        if p["pitch_free"] < 0.5:
+            drop.update((o + 4, o + 10))
+    return np.array([i for i in range(system.state_count) if i not in drop], dtype=np.int64)
+
+
+@dataclass
+class LinearModel:
+    """The linear model at one speed: ``matrix`` A [1/s, in SI per state] over ``states``
+    (indices into the system's state vector, named by ``names``), about ``steady`` (the whole
+    state vector) at ``speed`` [m/s]."""
+
+    speed: float
+    matrix: np.ndarray
+    states: np.ndarray
+    names: list
+    steady: np.ndarray
+
+
+class Linearisation:
+    """A multibody scenario prepared for linearisation: built once with the speed held and the
+    rails ideal; :meth:`at` gives the steady state and the linear model at any speed.
+
+    ``scenario``: a built-in name, a TOML path, a dict or a Scenario with ``model = "multibody"``.
+    """
+
+    def __init__(self, scenario, overrides: dict | None = None):
+        parsed, _ = resolve_scenario(scenario, overrides)
+        if parsed.model != "multibody":
+            raise EvaluationError(f"model = {parsed.model!r}: a linearisation needs a multibody scenario "
+                                  f"(model = \"multibody\")")
+        start = parsed.start.model_dump()
+        start["hold_speed"] = True
+        start["speed"] = max(parsed.start.speed, 1.0)
+        self.scenario = parsed.model_copy(update={"start": start})
+        self.simulation: Simulation = build(self.scenario)
+        self.system = self.simulation.system
+        rail_irregularities(self.system)[:] = 0.0  # the ideal track
+        self.run = track_run(self.scenario)
+        self.states = dynamic_states(self.system)
+        self.names = [self.system.describe_state(i) for i in self.states]
+        self._guess: np.ndarray | None = None
+        self._spin = np.array([i.state_offset for i in self.system.instances
+                               if i.kind.name in ("rigid_drive", "wheelset_rotation")], dtype=np.int64)
+
+    def steady(self, speed: float) -> np.ndarray:
+        """The steady state [SI per state] at ``speed`` [m/s] (> 0) on the ideal track."""
+        speed = float(checked("speed", speed, low=0.0, low_open=True))
+        system, compiled = self.system, self.simulation.compiled
+        y0, unknowns, equations, scales, rate_scales = steady_state_problem(
+            system, replace(self.run, initial_speed=speed))
+        solve = lambda first: steady_state(compiled.rhs, self.simulation.userdata, first, unknowns,
+                                           equations, scales, rate_scales, describe=system.describe_state)
+        try:
+            y = solve(y0)
+        except EquilibriumError:
+            if self._guess is None:
+                raise
+            # continuation: the last speed's positions and creepages (the spin is V/r at this one)
+            kept = unknowns[~np.isin(unknowns, self._spin)]
+            y0[kept] = self._guess[kept]
+            y = solve(y0)
+        self._guess = y
+        return y
+
+    def jacobian(self, y: np.ndarray, method: str = "compiled", step: float = CENTRAL_STEP) -> np.ndarray:
+        """∂f/∂y [SI] of the whole system at ``y``: ``"compiled"`` (the system's own) or
+        ``"central"`` differences with relative ``step`` of each state's typical scale."""
+        n = self.system.state_count
+        compiled, data = self.simulation.compiled, self.simulation.userdata
+        if method == "compiled":
+            J = np.zeros((n, n))
+            compiled.jacobian(0.0, y, np.zeros(n), J, data)
+            return J
+        if method != "central":
+            raise EvaluationError(f"method = {method!r}: allowed: 'compiled', 'central'")
+        scales = self.system.scales()
+        J = np.zeros((n, n))
+        plus, minus = np.zeros(n), np.zeros(n)
+        shifted = y.copy()
+        for j in self.states:
+            h = step * scales[j]
+            shifted[j] = y[j] + h
+            compiled.rhs(0.0, shifted, plus, data)
+            shifted[j] = y[j] - h
+            compiled.rhs(0.0, shifted, minus, data)
+            shifted[j] = y[j]
+            J[:, j] = (plus - minus) / (2.0 * h)
+        return J
+
+    def at(self, speed: float, method: str = "compiled", step: float = CENTRAL_STEP) -> LinearModel:
+        """The linear model at ``speed`` [m/s]."""
+        y = self.steady(speed)
+        J = self.jacobian(y, method, step)
+        A = J[np.ix_(self.states, self.states)]
+        return LinearModel(float(speed), A, self.states, self.names, y)
+
+
+def jacobian_step_study(linearisation: Linearisation, speed: float,
+                        steps=(1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7), max_frequency: float = 30.0):
+    """Eigenvalues [1/s] of the central-difference model at each relative step against the
+    compiled model's, at ``speed`` [m/s]: for each step the largest distance |Δλ| [1/s] of the
+    oscillatory eigenvalues up to ``max_frequency`` [Hz] to the nearest compiled eigenvalue,
+    relative to |λ|. Returns ``(steps, relative_deviation)``."""
+    reference = np.linalg.eigvals(linearisation.at(speed).matrix)
+    chosen = reference[(reference.imag > 1e-6) & (np.abs(reference) < 2 * np.pi * max_frequency)]
+    deviations = []
+    for step in steps:
+        values = np.linalg.eigvals(linearisation.at(speed, "central", step).matrix)
+        distance = np.min(np.abs(chosen[:, None] - values[None, :]), axis=1) / np.abs(chosen)
+        deviations.append(float(distance.max()))
+    return np.asarray(steps, float), np.asarray(deviations)
+
+
+def prepare(scenario, overrides: dict | None = None) -> Linearisation:
+    """A :class:`Linearisation` of ``scenario`` (built once; reuse it for many speeds)."""
+    return Linearisation(scenario, overrides)
