@@ -25,6 +25,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..simulation import Simulation, build, resolve_scenario, track_run
+from ..solver.segments import integrate
 from ..solver.equilibrium import EquilibriumError, steady_state
 from ..vehicle.multibody import rail_irregularities, steady_state_problem
 from ._checks import checked
@@ -32,7 +33,33 @@ from .errors import EvaluationError
 
 __all__ = ["LinearModel", "Linearisation", "dynamic_states", "jacobian_step_study", "prepare"]
 
+RAMP_START, RAMP_STEPS = 5.0, 6  # [m/s], speeds of a continuation ramp
+SETTLE_TIME = 4.0  # [s] of motion from a poor first guess before the steady-state solve
 CENTRAL_STEP = 1e-6  # relative to each state's typical scale (study: jacobian_step_study)
+
+
+class _Discrete:
+    """The system's discrete parts for a settling run (no scheduled actions, events as they come)."""
+
+    def __init__(self, system):
+        self.system = system
+        self.parts = {id(t.kind): h for t, h in zip([t for t in system.tables if t.kind.hybrid is not None],
+                                                     system.hybrids)}
+
+    def next_time(self, t):
+        return min((h.next_time(t) for h in self.system.hybrids), default=np.inf)
+
+    def at_time(self, t, y):
+        for h in self.system.hybrids:
+            h.at_time(t, y)
+
+    def at_event(self, index, t, y):
+        k, row, name = self.system.describe_event(index)
+        self.parts[id(self.system.kinds[k])].at_event(row, name, t, y)
+
+    def finish(self, t, y):
+        for h in self.system.hybrids:
+            h.finish(t, y)
 
 
 def dynamic_states(system) -> np.ndarray:
@@ -78,7 +105,7 @@ class Linearisation:
                                   f"(model = \"multibody\")")
         start = parsed.start.model_dump()
         start["hold_speed"] = True
-        start["speed"] = max(parsed.start.speed, 1.0)
+        start["speed"] = 0.0  # built at rest (its steady state is the easy one); speeds come later
         self.scenario = parsed.model_copy(update={"start": start})
         self.simulation: Simulation = build(self.scenario)
         self.system = self.simulation.system
@@ -87,6 +114,8 @@ class Linearisation:
         self.states = dynamic_states(self.system)
         self.names = [self.system.describe_state(i) for i in self.states]
         self._guess: np.ndarray | None = None
+        self._reference_speed = next(i.state_offset + 6 for i in self.system.instances
+                                     if i.kind.name == "rigid_body" and i.parameters["reference"] > 0.5)
         self._spin = np.array([i.state_offset for i in self.system.instances
                                if i.kind.name in ("rigid_drive", "wheelset_rotation")], dtype=np.int64)
 
@@ -98,17 +127,49 @@ class Linearisation:
             system, replace(self.run, initial_speed=speed))
         solve = lambda first: steady_state(compiled.rhs, self.simulation.userdata, first, unknowns,
                                            equations, scales, rate_scales, describe=system.describe_state)
+        guess = self._guess
+        self._guess = None
         try:
             y = solve(y0)
         except EquilibriumError:
-            if self._guess is None:
-                raise
-            # continuation: the last speed's positions and creepages (the spin is V/r at this one)
-            kept = unknowns[~np.isin(unknowns, self._spin)]
-            y0[kept] = self._guess[kept]
-            y = solve(y0)
+            y = None
+            if guess is not None:  # continuation from the last speed, the spin scaled to V/r
+                first = guess.copy()
+                first[self._spin] *= speed / guess[self._reference_speed]
+                first[self._reference_speed] = speed
+                try:
+                    y = solve(first)
+                except EquilibriumError:
+                    y = None
+            if y is None and speed > RAMP_START:  # a ramp in speed from a slow steady state
+                try:
+                    for v in np.linspace(RAMP_START, speed, RAMP_STEPS)[:-1]:
+                        self.steady(float(v))
+                    return self.steady(speed)
+                except EquilibriumError:
+                    y = None
+            if y is None:  # let the motion settle from the rest state, rolling, then solve from there
+                first = self.simulation.initial.copy()
+                first[self._spin] = y0[self._spin]
+                first[self._reference_speed] = speed
+                y = solve(self._settle(first))
         self._guess = y
         return y
+
+    def _settle(self, y0: np.ndarray) -> np.ndarray:
+        sim, system = self.simulation, self.system
+        system.reset()
+        y = y0.copy()
+        for hybrid in system.hybrids:
+            hybrid.start(y)
+        result = integrate(sim.compiled.rhs, sim.compiled.events, system.event_directions,
+                           sim.compiled.sample, sim.userdata, y, _Discrete(system), SETTLE_TIME,
+                           SETTLE_TIME, system.output_indices.size, sim.scenario.solver.rtol,
+                           sim.atol(), jacobian=sim.compiled.jacobian)
+        system.reset()
+        if not result.complete:
+            raise EquilibriumError(f"no steady state found: the motion did not settle ({result.message})")
+        return result.final_state
 
     def jacobian(self, y: np.ndarray, method: str = "compiled", step: float = CENTRAL_STEP) -> np.ndarray:
         """∂f/∂y [SI] of the whole system at ``y``: ``"compiled"`` (the system's own) or

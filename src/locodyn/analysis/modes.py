@@ -50,23 +50,24 @@ _MOTIONS = {
 def parse_speeds(text: str, key: str = "--speeds") -> np.ndarray:
     """Speeds [m/s] from ``start:stop:step`` (stop included) or a comma list ``10,20,35``."""
     text = str(text).strip()
+    usage = (f"{key} = {text!r}: give start:stop:step or a comma list of speeds in m/s, "
+             f"e.g. 10:80:2 or 30,55")
     try:
-        if ":" in text:
-            parts = [float(p) for p in text.split(":")]
-            if len(parts) != 3:
-                raise ValueError
-            start, stop, step = parts
-            if not step > 0:
-                raise EvaluationError(f"{key} = {text!r}: the step must be > 0 (start:stop:step)")
-            count = int(np.floor((stop - start) / step + 1e-9)) + 1
-            if count > MAX_SPEEDS:
-                raise EvaluationError(f"{key} = {text!r}: {count} speeds; at most {MAX_SPEEDS}")
-            speeds = start + step * np.arange(max(count, 0))
-        else:
-            speeds = np.array([float(p) for p in text.split(",") if p.strip()])
+        parts = [float(p) for p in (text.split(":") if ":" in text else text.split(",")) if p.strip()]
     except ValueError:
-        raise EvaluationError(f"{key} = {text!r}: give start:stop:step or a comma list of speeds "
-                              f"in m/s, e.g. 10:80:2 or 30,55") from None
+        raise EvaluationError(usage) from None
+    if ":" in text:
+        if len(parts) != 3:
+            raise EvaluationError(usage)
+        start, stop, step = parts
+        if not step > 0:
+            raise EvaluationError(f"{key} = {text!r}: the step must be > 0 (start:stop:step)")
+        count = int(np.floor((stop - start) / step + 1e-9)) + 1
+        if count > MAX_SPEEDS:
+            raise EvaluationError(f"{key} = {text!r}: {count} speeds; at most {MAX_SPEEDS}")
+        speeds = start + step * np.arange(max(count, 0))
+    else:
+        speeds = np.array(parts)
     return check_speeds(speeds, key)
 
 

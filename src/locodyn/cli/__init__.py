@@ -12,6 +12,6 @@ app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_
                   rich_markup_mode=None, context_settings={"max_content_width": 120},
                   help="locodyn: electromechanical dynamics of electric rail vehicles.")
 
-from . import simulation, files, drivetrain, contact, durability, batch, reference  # noqa: E402,F401,I001  (registers the commands, in this order)
+from . import simulation, files, drivetrain, contact, durability, batch, reference, vehicle  # noqa: E402,F401,I001  (registers the commands, in this order)
 
 __all__ = ["app"]

@@ -45,6 +45,13 @@ def run(
         dataset = integrate_simulation(simulation, progress=progress)
     write_netcdf(dataset, target)
     typer.echo(format_summary(dataset))
+    if simulation.scenario.model == "multibody" and dataset.sizes.get("time", 0) > 1:
+        from ..analysis.running import format_running, running_evaluation
+
+        try:
+            typer.echo("\n" + format_running(running_evaluation(dataset)))
+        except ValueError as exc:
+            typer.echo(f"\nrunning safety and ride not evaluated: {exc}")
     typer.echo(f"results: {target}")
     if not dataset.attrs["complete"]:
         raise typer.Exit(130 if "interrupted" in dataset.attrs["message"] else 1)

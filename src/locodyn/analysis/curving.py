@@ -1,0 +1,205 @@
+r"""Quasi-static curving: the steady state of a multibody vehicle in a constant curve.
+
+For each radius R [m] and cant h [m] the vehicle is built on a track that is one circular arc
+(curving to the left, long enough to hold it), and for each speed V [m/s] (held) its steady
+state is found (:func:`locodyn.solver.equilibrium.steady_state`: bodies settled, creepages
+steady). The results' own outputs at that state give per wheel Y and Q (track frame) and Y/Q, per
+wheelset ΣY and the angle of attack (the wheelset's yaw relative to the track [rad]); a wheel is
+in flange contact when one of its contact points carrying a normal force has a contact angle
+above the threshold (45°, ``evaluation.toml``), or when a second contact point carries load.
+Cant deficiency and uncompensated lateral acceleration a_q = V²/R cos φ − g sin φ
+(:mod:`.limits`) come with each point.
+
+Check (the force balance in the track plane): in a steady curve the sum of the lateral wheel
+forces of all wheelsets equals the total mass times a_q, within the lateral components of the
+creep forces' small angles and of the held-speed force.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import xarray as xr
+
+from ..results import build_dataset
+from ..simulation import resolve_scenario
+from ._data import settings
+from ._dataset import variable
+from .errors import EvaluationError
+from .limits import cant_deficiency, uncompensated_lateral_acceleration
+from .linear import Linearisation
+from .modes import check_speeds
+
+__all__ = ["MAX_POINTS", "curving", "format_curving", "steady_outputs"]
+
+MAX_POINTS = 10_000
+FLANGE_THRESHOLD = settings("evaluation")["safety"]["flange_contact_threshold"]
+_WANTED = ("wheel_lateral_force", "wheel_vertical_force", "track_shift_force", "wheelset_yaw",
+           "contact_angle", "contact_force_normal", "wheelset_lateral_displacement")
+
+
+def _grid(radii, speeds, cants):
+    radii = np.atleast_1d(np.asarray(radii, dtype=float))
+    if radii.size == 0:
+        raise EvaluationError("radius: empty; give at least one curve radius > 0 m")
+    bad = radii[~(radii > 0.0) | ~np.isfinite(radii)]
+    if bad.size:
+        raise EvaluationError(f"radius = {bad[0]:g} m: a curve radius must be > 0 and finite")
+    speeds = check_speeds(speeds, "speed")
+    cants = np.atleast_1d(np.asarray(cants, dtype=float))
+    if cants.size == 0:
+        raise EvaluationError("cant: empty; give at least one cant ≥ 0 m")
+    bad = cants[~((cants >= 0.0) & (cants <= 0.2))]
+    if bad.size:
+        raise EvaluationError(f"cant = {bad[0]:g} m: must be in [0, 0.2] m")
+    points = radii.size * speeds.size * cants.size
+    if points > MAX_POINTS:
+        raise EvaluationError(f"the curving grid has {radii.size} radii × {speeds.size} speeds × "
+                              f"{cants.size} cants = {points} points; at most {MAX_POINTS}")
+    return radii, speeds, cants
+
+
+def _curve_scenario(parsed, radius, cant):
+    track = parsed.track.model_dump(mode="python", exclude_none=True)
+    track.pop("irregularities", None)
+    track["elements"] = [{"type": "arc", "length": 200.0, "radius": float(radius), "direction": "left",
+                          "cant": float(cant)} if np.isfinite(radius) else {"type": "straight", "length": 200.0}]
+    start = {"speed": 0.0, "hold_speed": True, "position": 100.0}
+    return parsed.model_copy(update={"track": track, "start": start})
+
+
+def _on_curve(parsed, radius, cant):
+    """A :class:`Linearisation` on the curve: built on a straight track of the same length (at
+    rest its steady state is the easy one), then the curve's packed track laid into the system
+    in place of the straight one (same layout: one element, same length, no irregularities)."""
+    curve = _curve_scenario(parsed, radius, cant)
+    straight = _curve_scenario(parsed, np.inf, 0.0)
+    linearisation = Linearisation(straight)
+    packed = curve.track.build(curve.folder()).pack()
+    blob = linearisation.system.table("rigid_body").d
+    if packed.size != blob.size:
+        raise RuntimeError("the curve's packed track does not fit the straight one's layout")
+    blob[:] = packed
+    linearisation.system.keep_initial()
+    linearisation.scenario = curve
+    linearisation.run = replace(linearisation.run, track=packed)
+    return linearisation
+
+
+def steady_outputs(linearisation, speed):
+    """The steady state's outputs at ``speed`` [m/s] as a one-sample results Dataset."""
+    sim = linearisation.simulation
+    system = sim.system
+    y = linearisation.steady(speed)
+    samples = np.zeros((1, system.output_indices.size))
+    sim.compiled.sample(np.zeros(1), y[None, :].copy(), sim.userdata, samples, 0)
+    outputs = system.outputs
+    return build_dataset(outputs, np.zeros(1), samples, {}).isel(time=0)
+
+
+def curving(scenario, radii, speeds, cants=(0.0,), flange_threshold: float = FLANGE_THRESHOLD) -> xr.Dataset:
+    """Quasi-static curving of the scenario's vehicle over radius [m] × speed [m/s] × cant [m].
+
+    Returns a Dataset over (radius, speed, cant[, wheelset, side]) with Y, Q, Y/Q, ΣY, angle of
+    attack, flange contact, cant deficiency, uncompensated acceleration, and the force balance
+    (ΣΣY against total mass × a_q).
+    """
+    radii, speeds, cants = _grid(radii, speeds, cants)
+    parsed, _ = resolve_scenario(scenario)
+    if parsed.model != "multibody":
+        raise EvaluationError(f"model = {parsed.model!r}: curving needs a multibody scenario")
+    rail_distance = float(parsed.track.rail_centre_distance)
+    results = {}
+    mass = None
+    for r in radii:
+        for h in cants:
+            linearisation = _on_curve(parsed, r, h)
+            if mass is None:
+                mass = sum(i.parameters["mass"] for i in linearisation.system.instances
+                           if i.kind.name == "rigid_body")
+            for v in speeds:
+                results[(r, v, h)] = steady_outputs(linearisation, float(v))
+    first = next(iter(results.values()))
+    shape = (radii.size, speeds.size, cants.size)
+    wheels = first["wheel_lateral_force"].shape
+    Y = np.zeros(shape + wheels)
+    Q = np.zeros(shape + wheels)
+    flange = np.zeros(shape + wheels, dtype=bool)
+    shift = np.zeros(shape + wheels[:1])
+    attack = np.zeros(shape + wheels[:1])
+    for (i, r), (j, v), (k, h) in ((a, b, c) for a in enumerate(radii) for b in enumerate(speeds)
+                                   for c in enumerate(cants)):
+        ds = results[(r, v, h)]
+        Y[i, j, k] = ds["wheel_lateral_force"].transpose("wheelset", "side").values
+        Q[i, j, k] = ds["wheel_vertical_force"].transpose("wheelset", "side").values
+        shift[i, j, k] = ds["track_shift_force"].values
+        attack[i, j, k] = ds["wheelset_yaw"].values
+        angle = np.abs(ds["contact_angle"].transpose("wheelset", "side", "contact_point").values)
+        normal = ds["contact_force_normal"].transpose("wheelset", "side", "contact_point").values
+        loaded = normal > 0.0
+        flange[i, j, k] = (np.any(loaded & (np.nan_to_num(angle) > flange_threshold), axis=-1)
+                           | (loaded.sum(axis=-1) > 1))
+    R, V, H = np.meshgrid(radii, speeds, cants, indexing="ij")
+    deficiency = cant_deficiency(V, R, H, rail_distance)
+    acceleration = uncompensated_lateral_acceleration(V, R, H, rail_distance)
+    dims = ("radius", "speed", "cant")
+    wheel_dims = dims + ("wheelset", "side")
+    with np.errstate(divide="ignore", invalid="ignore"):
+        quotient = np.where(Q > 0, Y / Q, np.inf)
+    return xr.Dataset(
+        {
+            "wheel_lateral_force": variable(wheel_dims, Y, "N", "lateral wheel force Y (track frame)"),
+            "wheel_vertical_force": variable(wheel_dims, Q, "N", "vertical wheel force Q (track frame)"),
+            "derailment_quotient": variable(wheel_dims, quotient, "1", "Y/Q"),
+            "flange_contact": variable(wheel_dims, flange.astype(np.int8), "1",
+                                       "1: the wheel runs on its flange (contact angle above the "
+                                       "threshold or a second loaded contact point)",
+                                       threshold=float(flange_threshold)),
+            "track_shift_force": variable(dims + ("wheelset",), shift, "N", "track shift force ΣY"),
+            "angle_of_attack": variable(dims + ("wheelset",), attack, "rad",
+                                        "angle of attack (wheelset yaw relative to the track)"),
+            "cant_deficiency": variable(dims, deficiency, "m", "cant deficiency h_eq − h"),
+            "uncompensated_acceleration": variable(dims, acceleration, "m/s2",
+                                                   "uncompensated lateral acceleration in the track plane"),
+            "lateral_force_sum": variable(dims, shift.sum(axis=-1), "N",
+                                          "sum of ΣY over all wheelsets"),
+            "lateral_force_balance": variable(dims, mass * acceleration, "N",
+                                              "total mass × uncompensated lateral acceleration"),
+        },
+        coords={
+            "radius": xr.Variable("radius", radii, {"units": "m", "long_name": "curve radius (left curve)"}),
+            "speed": xr.Variable("speed", speeds, {"units": "m/s", "long_name": "running speed"}),
+            "cant": xr.Variable("cant", cants, {"units": "m", "long_name": "cant (superelevation)"}),
+            "wheelset": first["wheelset"].values,
+            "side": first["side"].values,
+        },
+        attrs={"analysis": "quasi-static curving (steady state in a constant curve, speed held)",
+               "vehicle": parsed.vehicle, "total_mass": float(mass),
+               "rail_centre_distance": rail_distance},
+    )
+
+
+def format_curving(ds: xr.Dataset) -> str:
+    """A text table: one line per wheel and grid point."""
+    lines = [f"Quasi-static curving of {ds.attrs['vehicle']} (left curves; total mass "
+             f"{ds.attrs['total_mass']:.0f} kg)",
+             f"{'R [m]':>8}{'V [m/s]':>8}{'h [mm]':>7}{'def [mm]':>9}{'a_q':>6}{'ws':>4}{'side':>6}"
+             f"{'Y [kN]':>8}{'Q [kN]':>8}{'Y/Q':>7}{'flange':>7}{'SumY[kN]':>9}{'AoA[mrad]':>10}"]
+    for r in ds.radius.values:
+        for v in ds.speed.values:
+            for h in ds.cant.values:
+                p = ds.sel(radius=r, speed=v, cant=h)
+                for w in ds.wheelset.values:
+                    for s in ds.side.values:
+                        q = p.sel(wheelset=w, side=s)
+                        lines.append(
+                            f"{r:8.0f}{v:8.1f}{h * 1e3:7.0f}{float(p.cant_deficiency) * 1e3:9.0f}"
+                            f"{float(p.uncompensated_acceleration):6.2f}{int(w):4d}{str(s):>6}"
+                            f"{float(q.wheel_lateral_force) / 1e3:8.2f}{float(q.wheel_vertical_force) / 1e3:8.2f}"
+                            f"{float(q.derailment_quotient):7.3f}{'yes' if int(q.flange_contact) else 'no':>7}"
+                            f"{float(p.track_shift_force.sel(wheelset=w)) / 1e3:9.2f}"
+                            f"{float(p.angle_of_attack.sel(wheelset=w)) * 1e3:10.2f}")
+                lines.append(f"{'':>8}sum of SumY {float(p.lateral_force_sum) / 1e3:.2f} kN; total mass × "
+                             f"a_q {float(p.lateral_force_balance) / 1e3:.2f} kN")
+    return "\n".join(lines)

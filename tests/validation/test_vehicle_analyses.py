@@ -1,0 +1,135 @@
+"""Vehicle analyses of the multibody model against independent references.
+
+- Klingel's kinematic oscillation of a free wheelset (reference vehicle.md §4): λ = 2π √(r0 e/γ);
+- Manchester benchmark vehicle 1 (Iwnicki 1998, reference vehicle.md §1): carbody bounce and
+  pitch against a hand calculation from its masses and springs; static wheel loads;
+- the force balance of quasi-static curving in the track plane (Newton's second law for the
+  whole vehicle: ΣΣY = M a_q, a_q = V²/R cos φ − g sin φ, reference vehicle.md §4).
+"""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from locodyn.analysis.curving import curving, steady_outputs
+from locodyn.analysis.linear import jacobian_step_study, prepare
+from locodyn.analysis.modes import eigen_sweep
+from locodyn.constants import STANDARD_GRAVITY
+
+DATA = Path(__file__).parents[1] / "data"
+
+# Manchester benchmark vehicle 1 (reference vehicle.md §1)
+CARBODY_MASS, CARBODY_PITCH_INERTIA = 32000.0, 1.97e6
+BOGIE_MASS, BOGIE_PITCH_INERTIA, WHEELSET_MASS = 2615.0, 1476.0, 1813.0
+SECONDARY_VERTICAL, PRIMARY_VERTICAL = 430e3, 1220e3  # [N/m] per bogie side, per axle box
+BOGIE_SEMI_SPACING = 9.5  # [m]
+
+
+@pytest.fixture(scope="module")
+def free_wheelset():
+    return prepare(DATA / "free-wheelset-straight.toml")
+
+
+@pytest.fixture(scope="module")
+def manchester():
+    return prepare(DATA / "manchester-straight.toml")
+
+
+def klingel_wavelength(linearisation):
+    """λ [m] from the wheelset's contact table at the centred position: γ the slope of
+    Δr/2 (central difference over ±0.1 mm, where Δr is smooth: the slope changes by < 0.2 %
+    between ±1 µm and ±0.5 mm), e half the lateral distance of the contact points, r0 their mean
+    rolling radius."""
+    table = next(i for i in linearisation.system.instances if i.kind.name == "wheelset_contact").extra
+    h = 1e-4
+    conicity = float(np.diff(table.rolling_radius_difference(np.array([-h, h])))[0] / (4 * h))
+    lateral = table.primary("lateral_position", np.array([0.0]))[0]
+    radius = float(table.primary("rolling_radius", np.array([0.0]))[0].mean())
+    semi_spacing = float(lateral[0] - lateral[1]) / 2
+    return 2 * np.pi * np.sqrt(radius * semi_spacing / conicity)
+
+
+def test_free_wheelset_kinematic_mode_tends_to_klingel_and_is_unstable(free_wheelset):
+    """Klingel's relation is the pure-rolling limit (creep forces infinitely stiff against the
+    inertia). The model's departure from it: the inertia against the creep damping, of order
+    m ω V/(2 f22) ≈ 1813 · 0.8 · 5 / (2 · 7e6) ≈ 5e-4 at 5 m/s, the finite-difference conicity
+    (< 0.2 %), and what Klingel's formula leaves out of the geometry (the wheelset's roll and
+    the contact angle, tan δ ≈ 0.05 at 1:20, on the rolling radii and the contact positions),
+    below 1 %; 2 % bounds the sum. The free wheelset has no yaw restraint: the kinematic mode
+    is unstable at every speed (Wickens; reference vehicle.md §4), so its damping ratio must be
+    negative."""
+    wavelength = klingel_wavelength(free_wheelset)
+    ds = eigen_sweep(free_wheelset, [2.0, 5.0, 20.0])
+    kinematic = ds.mode_name_at_speed == "wheelset_1 kinematic (hunting)"
+    for s, speed in enumerate(ds.speed.values):
+        modes = np.flatnonzero(kinematic.values[s])
+        assert modes.size >= 1
+        m = modes[np.argmin(ds.frequency.values[s, modes])]
+        if speed <= 5.0:
+            assert ds.frequency.values[s, m] == pytest.approx(speed / wavelength, rel=0.02)
+        assert ds.damping_ratio.values[s, m] < 0.0
+
+
+def _two_mass_frequencies(mass_matrix, stiffness_matrix):
+    values = np.linalg.eigvals(np.linalg.solve(mass_matrix, stiffness_matrix))
+    return np.sort(np.sqrt(values.real)) / (2 * np.pi)
+
+
+def test_manchester_carbody_bounce_and_pitch_against_hand_calculation(manchester):
+    """Hand calculation: the carbody on the secondary springs over the bogie frames (with their
+    wheelsets' share taken as rigid on the rails, their Hertz contacts being ~1000× stiffer),
+    the frames on the primary springs: a two-mass system per motion, undamped.
+
+    - bounce: carbody M on 4 k_s over both frames 2 m_b on 8 k_p;
+    - pitch: carbody I_θ with 4 k_s at ±9.5 m over the frames bouncing in antiphase.
+
+    The model's mode is damped: its undamped natural frequency is |λ|/2π. What the hand
+    calculation leaves out — the dampers' non-proportional coupling with the frames, the bogie
+    frames' pitch, the contact stiffness in series — shifts it by ~1 %: 2 % tolerance."""
+    ks, kp = SECONDARY_VERTICAL, PRIMARY_VERTICAL
+    mass = np.diag([CARBODY_MASS, 2 * BOGIE_MASS])
+    stiffness = np.array([[4 * ks, -4 * ks], [-4 * ks, 4 * ks + 8 * kp]])
+    bounce = _two_mass_frequencies(mass, stiffness)[0]
+    # pitch θ and antiphase frame bounce z (frames at ±a move by ±z)
+    a = BOGIE_SEMI_SPACING
+    mass = np.diag([CARBODY_PITCH_INERTIA, 2 * BOGIE_MASS])
+    stiffness = np.array([[4 * ks * a * a, -4 * ks * a], [-4 * ks * a, 4 * ks + 8 * kp]])
+    pitch = _two_mass_frequencies(mass, stiffness)[0]
+    ds = eigen_sweep(manchester, [30.0])
+    undamped = np.hypot(ds.eigenvalue_real, ds.eigenvalue_imag).isel(speed=0) / (2 * np.pi)
+    names = ds.mode_name_at_speed.isel(speed=0).values
+    assert float(undamped[names == "carbody bounce"].min()) == pytest.approx(bounce, rel=0.02)
+    assert float(undamped[names == "carbody pitch"].min()) == pytest.approx(pitch, rel=0.02)
+
+
+def test_manchester_static_wheel_loads_are_the_weight_share(manchester):
+    """Rolling steadily (5 m/s) on straight track each of the 8 wheels carries an eighth of the weight (the
+    vehicle is symmetric): Q = M g / 8, to the solver's residual (tolerance 1e-3 of the scaled
+    rates) and the contact's vertical force definition: 0.1 %."""
+    point = steady_outputs(manchester, 5.0)
+    total = sum(i.parameters["mass"] for i in manchester.system.instances if i.kind.name == "rigid_body")
+    loads = point["wheel_vertical_force"].values
+    assert loads == pytest.approx(np.full(loads.shape, total * STANDARD_GRAVITY / 8), rel=1e-3)
+
+
+def test_manchester_eigenvalues_converge_with_the_difference_step(manchester):
+    """Step-size study of the Jacobian: central differences at relative steps 1e-3 … 1e-7 of
+    each state's typical scale against the compiled Jacobian. Every oscillatory eigenvalue
+    up to 30 Hz agrees within 1 % at every step: the truncation error (∝ h²) and the rounding
+    error (∝ ε/h) stay small over four decades, so the eigenvalues do not hang on the step.
+    (The largest deviation, ~0.3–0.6 %, is of the nearly coincident carbody yaw / upper sway
+    pair near 2 Hz, whose eigenvalues are the most sensitive to any perturbation of A.)"""
+    steps, deviation = jacobian_step_study(manchester, 30.0, steps=(1e-3, 1e-5, 1e-7))
+    assert np.all(deviation < 0.01)
+
+
+def test_manchester_curving_force_balance():
+    """55 m/s, R = 1200 m, 150 mm cant (the issue's case): ΣΣY against M a_q. In the steady
+    curve the track-plane lateral forces on the vehicle are the wheels' Y and the inertia;
+    what is left out is the lateral component of the held-speed force along the curved path
+    (the frame's yaw, < 1e-3 rad) and the creep forces' tilt with the contact angles: 1 %."""
+    ds = curving(DATA / "manchester-straight.toml", [1200.0], [55.0], [0.15])
+    point = ds.isel(radius=0, speed=0, cant=0)
+    assert float(point.lateral_force_sum) == pytest.approx(float(point.lateral_force_balance), rel=0.01)
+    assert float(point.cant_deficiency) == pytest.approx(1.5 * 55.0**2 / (9.80665 * 1200.0) - 0.15, rel=1e-6)
