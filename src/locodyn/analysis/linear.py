@@ -110,6 +110,7 @@ class Linearisation:
         self.simulation: Simulation = build(self.scenario)
         self.system = self.simulation.system
         rail_irregularities(self.system)[:] = 0.0  # the ideal track
+        self.system.keep_initial()  # ... also after a reset
         self.run = track_run(self.scenario)
         self.states = dynamic_states(self.system)
         self.names = [self.system.describe_state(i) for i in self.states]
@@ -119,7 +120,7 @@ class Linearisation:
         self._spin = np.array([i.state_offset for i in self.system.instances
                                if i.kind.name in ("rigid_drive", "wheelset_rotation")], dtype=np.int64)
 
-    def steady(self, speed: float) -> np.ndarray:
+    def steady(self, speed: float, ramp: bool = True) -> np.ndarray:
         """The steady state [SI per state] at ``speed`` [m/s] (> 0) on the ideal track."""
         speed = float(checked("speed", speed, low=0.0, low_open=True))
         system, compiled = self.system, self.simulation.compiled
@@ -141,13 +142,15 @@ class Linearisation:
                     y = solve(first)
                 except EquilibriumError:
                     y = None
-            if y is None and speed > RAMP_START:  # a ramp in speed from a slow steady state
+            if y is None and ramp and speed > RAMP_START:  # a ramp in speed from a slow steady state
                 try:
                     for v in np.linspace(RAMP_START, speed, RAMP_STEPS)[:-1]:
-                        self.steady(float(v))
-                    return self.steady(speed)
+                        self.steady(float(v), ramp=False)
+                    return self.steady(speed, ramp=False)
                 except EquilibriumError:
                     y = None
+            if y is None and not ramp:
+                raise EquilibriumError(f"no steady state found at {speed:g} m/s")
             if y is None:  # let the motion settle from the rest state, rolling, then solve from there
                 first = self.simulation.initial.copy()
                 first[self._spin] = y0[self._spin]

@@ -64,6 +64,8 @@ def eigen(
         ds = eigen_sweep(prepare(scenario), values, max_frequency)
     except ValueError as exc:
         fail(str(exc))
+    except RuntimeError as exc:  # no steady state at a speed: said, not a traceback
+        fail(str(exc), code=1)
     if as_json:
         typer.echo(json.dumps(_modes_json(ds), indent=1))
     else:
@@ -101,7 +103,7 @@ def format_modes(ds) -> str:
 @app.command("critical-speed")
 def critical_speed(
     scenario: str = typer.Argument(..., help="multibody scenario (built-in name or TOML file)"),
-    speeds: str = typer.Option("20:150:10", "--speeds", help="speeds of the linear search [m/s]"),
+    speeds: str = typer.Option("20:120:10", "--speeds", help="speeds of the linear search [m/s]"),
     nonlinear: bool = typer.Option(False, "--nonlinear", help="also the nonlinear critical speed "
                                    "(time-domain runs, slow)"),
     step: float = typer.Option(10.0, "--step", help="speed step of the nonlinear search [m/s]"),
@@ -125,6 +127,8 @@ def critical_speed(
                        f"({nd.critical_speed.attrs['note']})")
     except ValueError as exc:
         fail(str(exc))
+    except RuntimeError as exc:
+        fail(str(exc), code=1)
     _save(ds, out)
 
 
@@ -155,6 +159,8 @@ def curving(
         ds = run_curving(scenario, radii, speeds, cants)
     except ValueError as exc:
         fail(str(exc))
+    except RuntimeError as exc:
+        fail(str(exc), code=1)
     typer.echo(format_curving(ds))
     _save(ds, out)
     curving_figure(ds).savefig(figure, dpi=110)

@@ -1,0 +1,53 @@
+"""Cost of the vehicle analyses on Manchester benchmark vehicle 1 (straight track, speed held).
+
+Run:  python benchmarks/bench_analysis.py [--fresh-cache]
+
+Prints the time to prepare the linearisation (assembly, compiled code from the cache or compiled,
+the steady state at rest) separately, then after a warm-up: one linearisation + eigenvalues at
+30 m/s (target ≤ 1 s for the 3-D EU07), an eigenvalue sweep over 40 speeds 5…83 m/s (≤ 30 s), and
+one quasi-static curving point, R = 1200 m, 150 mm cant, 55 m/s (≤ 2 s). ``--fresh-cache``
+compiles into a new temporary numba cache, so the preparation time is a real compilation.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+if "--fresh-cache" in sys.argv:
+    os.environ["NUMBA_CACHE_DIR"] = tempfile.mkdtemp(prefix="locodyn-bench-")
+
+import numpy as np  # noqa: E402
+
+from locodyn.analysis.curving import curving  # noqa: E402
+from locodyn.analysis.linear import prepare  # noqa: E402
+from locodyn.analysis.modes import eigen_sweep, modes_at  # noqa: E402
+
+SCENARIO = Path(__file__).parents[1] / "tests" / "data" / "manchester-straight.toml"
+
+
+def main():
+    started = time.perf_counter()
+    linearisation = prepare(SCENARIO)
+    print(f"prepare (assembly, compiled code, rest state): {time.perf_counter() - started:.2f} s")
+    modes_at(linearisation.at(30.0), linearisation.system)  # warm-up
+    started = time.perf_counter()
+    model = linearisation.at(30.0)
+    values = modes_at(model, linearisation.system)[0]
+    print(f"linearisation + eigenvalues at 30 m/s ({model.matrix.shape[0]} states, {values.size} modes "
+          f"kept): {time.perf_counter() - started:.3f} s")
+    speeds = np.linspace(5.0, 83.0, 40)
+    started = time.perf_counter()
+    eigen_sweep(linearisation, speeds)
+    print(f"eigenvalue sweep over {speeds.size} speeds: {time.perf_counter() - started:.2f} s")
+    curving(SCENARIO, [1200.0], [55.0], [0.15])  # warm-up
+    started = time.perf_counter()
+    curving(SCENARIO, [1200.0], [55.0], [0.15])
+    print(f"one curving point (R 1200 m, 150 mm, 55 m/s): {time.perf_counter() - started:.2f} s")
+
+
+if __name__ == "__main__":
+    main()
