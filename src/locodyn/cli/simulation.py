@@ -44,14 +44,16 @@ def run(
     with progress_bar(simulation.scenario.duration, quiet) as progress:
         dataset = integrate_simulation(simulation, progress=progress)
     write_netcdf(dataset, target)
-    typer.echo(format_summary(dataset))
-    if simulation.scenario.model == "multibody" and dataset.sizes.get("time", 0) > 1:
-        from ..analysis.running import format_running, running_evaluation
+    if simulation.scenario.model == "multibody":
+        from ..analysis.running import format_run_header, format_running, running_evaluation
 
+        typer.echo(format_run_header(dataset))
         try:
             typer.echo("\n" + format_running(running_evaluation(dataset)))
         except ValueError as exc:
             typer.echo(f"\nrunning safety and ride not evaluated: {exc}")
+    else:
+        typer.echo(format_summary(dataset))
     typer.echo(f"results: {target}")
     if not dataset.attrs["complete"]:
         raise typer.Exit(130 if "interrupted" in dataset.attrs["message"] else 1)

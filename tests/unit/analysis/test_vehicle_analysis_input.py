@@ -85,3 +85,38 @@ def test_results_without_the_needed_variables_are_refused(tmp_path):
     assert result.exit_code == 2
     assert "wheel_lateral_force" in result.output
     assert "Traceback" not in result.output
+
+
+def test_eigen_command_prints_named_modes_as_json():
+    """The free wheelset at 5 m/s (tests/data): its kinematic mode is in the JSON, with units."""
+    import json
+    from pathlib import Path
+
+    scenario = Path(__file__).parents[2] / "data" / "free-wheelset-straight.toml"
+    result = runner.invoke(app, ["eigen", str(scenario), "--speeds", "5", "--json"])
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.output)
+    assert data["units"] == {"speed": "m/s", "frequency": "Hz", "damping_ratio": "1"}
+    assert any(row["name"] == "wheelset_1 kinematic (hunting)" for row in data["modes"])
+
+
+def test_multibody_run_gets_a_safety_summary_and_says_ride_needs_floor_points():
+    """A short run of Manchester vehicle 1 at 30 m/s on ideal straight track: the evaluation
+    takes the run's friction from its scenario (dry rail, μ0 of the Polach set) and Q0 as the
+    weight share; without floor_acceleration the ride part says what is missing."""
+    from pathlib import Path
+
+    import locodyn
+    from locodyn.analysis.running import running_evaluation, static_wheel_load
+    from locodyn.constants import STANDARD_GRAVITY
+
+    scenario = Path(__file__).parents[2] / "data" / "manchester-straight.toml"
+    ds = locodyn.run(scenario)
+    evaluation = running_evaluation(ds)
+    parsed, _ = locodyn.load_scenario(scenario)
+    assert evaluation["safety"].attrs["friction"] == parsed.rail.polach_parameters()["static_friction"]
+    total = parsed.vehicle_description().total_mass()
+    assert static_wheel_load(ds) == pytest.approx(total * STANDARD_GRAVITY / 8, rel=1e-12)
+    assert evaluation["ride"] is None
+    assert "floor_acceleration" in evaluation["ride_note"]
+    assert set(evaluation["safety"]["track_shift_force_pass"].values) == {1}
