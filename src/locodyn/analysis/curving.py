@@ -6,7 +6,9 @@ state is found (:func:`locodyn.solver.equilibrium.steady_state`: bodies settled,
 steady). The results' own outputs at that state give per wheel Y and Q (track frame) and Y/Q, per
 wheelset ΣY and the angle of attack (the wheelset's yaw relative to the track [rad]); a wheel is
 in flange contact when one of its contact points carrying a normal force has a contact angle
-above the threshold (45°, ``evaluation.toml``), or when a second contact point carries load.
+above the threshold (45°, ``evaluation.toml``); in two-point contact when a second contact point
+carries load (reported apart: on S1002/UIC60 at 1:40 a second tread point takes load a fraction
+of a millimetre off centre, which is no flange contact).
 Cant deficiency and uncompensated lateral acceleration a_q = V²/R cos φ − g sin φ
 (:mod:`.limits`) come with each point.
 
@@ -126,6 +128,7 @@ def curving(scenario, radii, speeds, cants=(0.0,), flange_threshold: float = FLA
     Y = np.zeros(shape + wheels)
     Q = np.zeros(shape + wheels)
     flange = np.zeros(shape + wheels, dtype=bool)
+    two_point = np.zeros(shape + wheels, dtype=bool)
     shift = np.zeros(shape + wheels[:1])
     attack = np.zeros(shape + wheels[:1])
     for (i, r), (j, v), (k, h) in ((a, b, c) for a in enumerate(radii) for b in enumerate(speeds)
@@ -138,8 +141,8 @@ def curving(scenario, radii, speeds, cants=(0.0,), flange_threshold: float = FLA
         angle = np.abs(ds["contact_angle"].transpose("wheelset", "side", "contact_point").values)
         normal = ds["contact_force_normal"].transpose("wheelset", "side", "contact_point").values
         loaded = normal > 0.0
-        flange[i, j, k] = (np.any(loaded & (np.nan_to_num(angle) > flange_threshold), axis=-1)
-                           | (loaded.sum(axis=-1) > 1))
+        flange[i, j, k] = np.any(loaded & (np.nan_to_num(angle) > flange_threshold), axis=-1)
+        two_point[i, j, k] = loaded.sum(axis=-1) > 1
     R, V, H = np.meshgrid(radii, speeds, cants, indexing="ij")
     deficiency = cant_deficiency(V, R, H, rail_distance)
     acceleration = uncompensated_lateral_acceleration(V, R, H, rail_distance)
@@ -153,9 +156,11 @@ def curving(scenario, radii, speeds, cants=(0.0,), flange_threshold: float = FLA
             "wheel_vertical_force": variable(wheel_dims, Q, "N", "vertical wheel force Q (track frame)"),
             "derailment_quotient": variable(wheel_dims, quotient, "1", "Y/Q"),
             "flange_contact": variable(wheel_dims, flange.astype(np.int8), "1",
-                                       "1: the wheel runs on its flange (contact angle above the "
-                                       "threshold or a second loaded contact point)",
+                                       "1: the wheel runs on its flange (a loaded contact point "
+                                       "with its contact angle above the threshold)",
                                        threshold=float(flange_threshold)),
+            "two_point_contact": variable(wheel_dims, two_point.astype(np.int8), "1",
+                                          "1: a second contact point of the wheel carries load"),
             "track_shift_force": variable(dims + ("wheelset",), shift, "N", "track shift force ΣY"),
             "angle_of_attack": variable(dims + ("wheelset",), attack, "rad",
                                         "angle of attack (wheelset yaw relative to the track)"),
@@ -198,6 +203,7 @@ def format_curving(ds: xr.Dataset) -> str:
                             f"{float(p.uncompensated_acceleration):6.2f}{int(w):4d}{str(s):>6}"
                             f"{float(q.wheel_lateral_force) / 1e3:8.2f}{float(q.wheel_vertical_force) / 1e3:8.2f}"
                             f"{float(q.derailment_quotient):7.3f}{'yes' if int(q.flange_contact) else 'no':>7}"
+                            f"{'yes' if int(q.two_point_contact) else 'no':>5}"
                             f"{float(p.track_shift_force.sel(wheelset=w)) / 1e3:9.2f}"
                             f"{float(p.angle_of_attack.sel(wheelset=w)) * 1e3:10.2f}")
                 lines.append(f"{'':>8}sum of SumY {float(p.lateral_force_sum) / 1e3:.2f} kN; total mass × "
