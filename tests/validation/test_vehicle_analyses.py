@@ -133,3 +133,26 @@ def test_manchester_curving_force_balance():
     point = ds.isel(radius=0, speed=0, cant=0)
     assert float(point.lateral_force_sum) == pytest.approx(float(point.lateral_force_balance), rel=0.01)
     assert float(point.cant_deficiency) == pytest.approx(1.5 * 55.0**2 / (9.80665 * 1200.0) - 0.15, rel=1e-6)
+
+
+def test_manchester_hunts_subcritically_below_its_linear_critical_speed(manchester):
+    """Linear against nonlinear critical speed (subcritical hunting). Linearised, the vehicle is
+    stable at 70 m/s (every damping ratio > 0; its linear critical speed, the bogie kinematic
+    mode's zero crossing, is near 90 m/s). From every wheelset displaced 6 mm, the time-domain
+    model at 70 m/s keeps a limit cycle: the flange contact's steep restoring force sustains a
+    large cycle that small perturbations do not start. At 55 m/s the same disturbance dies out.
+    So the nonlinear critical speed lies between 55 and 70 m/s, below the linear one.
+
+    Thresholds: the bogie kinematic mode at 70 m/s has ζ ≈ 0.06 at ≈ 5 Hz, so a linear
+    response decays by e^(−2π·5·0.06·2 s) ≈ 0.02 between the disturbance and the last second
+    of a 3 s run: an amplitude still above 4 mm there (2/3 of the disturbance) is no decaying
+    transient. At 55 m/s the decay is faster still: below 1 mm."""
+    from locodyn.analysis.critical_speed import HuntingRuns, smallest_damping
+
+    zeta, _ = smallest_damping(manchester, 70.0)
+    assert zeta > 0.0
+    runs = HuntingRuns(DATA / "manchester-straight.toml", 3.0, 70.0)
+    hunting, complete = runs.amplitude(70.0, 0.006)
+    assert complete and hunting > 0.004
+    quiet, complete = runs.amplitude(55.0, 0.006)
+    assert complete and quiet < 0.001
