@@ -155,7 +155,10 @@ class Linearisation:
                 first = self.simulation.initial.copy()
                 first[self._spin] = y0[self._spin]
                 first[self._reference_speed] = speed
-                y = solve(self._settle(first))
+                try:
+                    y = solve(self._settle(first))
+                except EquilibriumError as exc:
+                    raise EquilibriumError(f"at {speed:g} m/s: {exc}") from None
         self._guess = y
         return y
 
