@@ -33,7 +33,7 @@ from .limits import cant_deficiency, uncompensated_lateral_acceleration
 from .linear import Linearisation
 from .modes import check_speeds
 
-__all__ = ["MAX_POINTS", "curving", "format_curving", "steady_outputs"]
+__all__ = ["MAX_POINTS", "curving", "format_curving", "on_curve", "steady_outputs"]
 
 MAX_POINTS = 10_000
 FLANGE_THRESHOLD = settings("evaluation")["safety"]["flange_contact_threshold"]
@@ -71,10 +71,12 @@ def _curve_scenario(parsed, radius, cant):
     return parsed.model_copy(update={"track": track, "start": start})
 
 
-def _on_curve(parsed, radius, cant):
-    """A :class:`Linearisation` on the curve: built on a straight track of the same length (at
+def on_curve(scenario, radius, cant):
+    """A :class:`Linearisation` of ``scenario`` (name, path, dict or Scenario) in a left curve of
+    ``radius`` [m] and ``cant`` [m], for its steady states and eigenvalues there: built on a straight track of the same length (at
     rest its steady state is the easy one), then the curve's packed track laid into the system
     in place of the straight one (same layout: one element, same length, no irregularities)."""
+    parsed, _ = resolve_scenario(scenario)
     curve = _curve_scenario(parsed, radius, cant)
     straight = _curve_scenario(parsed, np.inf, 0.0)
     linearisation = Linearisation(straight)
@@ -116,7 +118,7 @@ def curving(scenario, radii, speeds, cants=(0.0,), flange_threshold: float = FLA
     mass = None
     for r in radii:
         for h in cants:
-            linearisation = _on_curve(parsed, r, h)
+            linearisation = on_curve(parsed, r, h)
             if mass is None:
                 mass = sum(i.parameters["mass"] for i in linearisation.system.instances
                            if i.kind.name == "rigid_body")
