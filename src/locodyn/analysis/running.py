@@ -22,7 +22,7 @@ from .errors import EvaluationError
 from .ride import format_ride, ride_evaluation
 from .safety import format_safety, safety_evaluation
 
-__all__ = ["format_run_header", "format_running", "running_evaluation", "run_friction", "static_wheel_load"]
+__all__ = ["format_running", "running_evaluation", "run_friction", "static_wheel_load"]
 
 _NEEDED = ("wheel_lateral_force", "wheel_vertical_force", "distance", "time", "contact_angle")
 
@@ -86,12 +86,3 @@ def format_running(evaluation: dict) -> str:
     return text
 
 
-def format_run_header(dataset: xr.Dataset) -> str:
-    """One paragraph on a multibody run: vehicle, simulated time, distance, speed, completion."""
-    time = dataset["time"].values
-    distance = dataset["distance"].values if "distance" in dataset.variables else [0.0]
-    speed = dataset["speed"].values if "speed" in dataset.variables else [0.0]
-    lines = [f"{dataset.attrs.get('vehicle', 'vehicle')}: {time[-1] if len(time) else 0.0:.3f} s simulated, "
-             f"{distance[-1] - distance[0]:.1f} m, speed {min(speed):.2f} to {max(speed):.2f} m/s",
-             f"run {'complete' if dataset.attrs.get('complete', 1) else 'INCOMPLETE: ' + dataset.attrs.get('message', '')}"]
-    return "\n".join(lines)
