@@ -42,8 +42,8 @@ DESIGN_VARIABLES = {
 # Accumulated energies and stored energies the results carry [J] (besides line_energy).
 ENERGY_SINKS = (
     "rheostat_loss", "winding_loss", "shunt_loss", "conversion_loss", "gear_loss", "slip_loss",
-    "running_resistance_work", "coupler_damping_loss", "switching_loss", "kinetic_energy",
-    "potential_energy", "stored_energy",
+    "running_resistance_work", "coupler_damping_loss", "switching_loss", "brake_loss",
+    "curve_resistance_work", "kinetic_energy", "potential_energy", "stored_energy",
 )
 
 

@@ -8,6 +8,7 @@ _configure_compiled_cache()
 _EXPORTS = {
     "run": "simulation",
     "build": "simulation",
+    "run_to_netcdf": "simulation",
     "load_scenario": "scenario",
     "ScenarioError": "scenario",
     "load_vehicle": "vehicle.description",

@@ -15,7 +15,9 @@ COORDINATE_NAMES = {
     "motor": "traction motor",
     "wheelset": "wheelset, from the front",
     "side": "side, looking forward",
+    "group": "vehicle group of the trailing train, from the front",
 }
+TIME_CHUNK = 1024  # rows of a netCDF chunk along time in a streamed file
 
 
 def _label_key(label):
@@ -29,26 +31,37 @@ def _label_key(label):
     return (2, int(digits) if digits else 0, text)
 
 
+def _coordinate_labels(outputs) -> dict:
+    """Each dimension's labels, in coordinate order, from the outputs' entries."""
+    labels: dict[str, set] = {}
+    for output in outputs:
+        for entry, _ in output.entries:
+            for dim, label in zip(output.dims, entry):
+                labels.setdefault(dim, set()).add(label)
+    return {dim: sorted(values, key=_label_key) for dim, values in labels.items()}
+
+
+def _variable_values(output, coords, samples) -> np.ndarray:
+    """One output variable's values (time, its dims...) from the sample columns."""
+    shape = (samples.shape[0],) + tuple(len(coords[d]) for d in output.dims)
+    values = np.full(shape, np.nan)
+    for entry, column in output.entries:
+        index = tuple(coords[d].index(label) for d, label in zip(output.dims, entry))
+        values[(slice(None),) + index] = samples[:, column]
+    return values
+
+
 def build_dataset(outputs, times, samples, attrs=None) -> xr.Dataset:
     """The results Dataset from an assembled system's output declarations and its samples.
 
     outputs: the system's :class:`~locodyn.system.assembler.OutputColumn` list (variable, units,
     long name, dims and where each entry sits in the sample columns); samples: (time, column).
     """
-    labels: dict[str, set] = {}
-    for output in outputs:
-        for entry, _ in output.entries:
-            for dim, label in zip(output.dims, entry):
-                labels.setdefault(dim, set()).add(label)
-    coords = {dim: sorted(values, key=_label_key) for dim, values in labels.items()}
+    coords = _coordinate_labels(outputs)
     data = {}
     for output in outputs:
-        shape = (len(times),) + tuple(len(coords[d]) for d in output.dims)
-        values = np.full(shape, np.nan)
-        for entry, column in output.entries:
-            index = tuple(coords[d].index(label) for d, label in zip(output.dims, entry))
-            values[(slice(None),) + index] = samples[:, column]
-        data[output.variable] = xr.Variable(("time",) + output.dims, values,
+        data[output.variable] = xr.Variable(("time",) + output.dims,
+                                            _variable_values(output, coords, samples),
                                             attrs={"units": output.units, "long_name": output.long_name})
     coordinates = {"time": ("time", np.asarray(times), {"units": "s", "long_name": "time"})}
     for dim, values in coords.items():
@@ -132,6 +145,81 @@ def write_netcdf(dataset: xr.Dataset, path: str | Path) -> Path:
         Path(temporary).unlink(missing_ok=True)
         raise
     return path
+
+
+class StreamingWriter:
+    """Results written to a netCDF-4 file chunk by chunk as a run goes (a sink of
+    :func:`locodyn.solver.segments.integrate`).
+
+    The file is a temporary one in the target's folder (named as :func:`write_netcdf` names it)
+    until :meth:`finish` writes the final attributes and renames it into place; until then its
+    attributes say ``complete = 0``. Every chunk is written with the file opened and closed again,
+    so what is on disk is a readable file at every moment.
+    """
+
+    def __init__(self, path, outputs, static: dict, attrs: dict):
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        _remove_stale_parts(self.path)
+        handle, temporary = tempfile.mkstemp(prefix=f".{self.path.name}.{os.getpid()}.", suffix=".part",
+                                             dir=self.path.parent)
+        os.close(handle)
+        self.temporary = Path(temporary)
+        self.outputs = outputs
+        self.coords = _coordinate_labels(outputs)
+        self.static = static
+        self.attrs = dict(attrs)
+        self.rows = 0
+
+    def write(self, times, samples) -> None:
+        """Append rows: times [s] and their samples (time, column)."""
+        import h5netcdf
+
+        try:
+            if self.rows == 0:
+                ds = build_dataset(self.outputs, times, samples, self.attrs)
+                for name, variable in self.static.items():
+                    ds[name] = variable
+                encoding = {name: {"chunksizes": (TIME_CHUNK,) + ds[name].shape[1:]}
+                            for name in ds.variables if ds[name].dims[:1] == ("time",)}
+                ds.to_netcdf(self.temporary, engine="h5netcdf", invalid_netcdf=False,
+                             unlimited_dims=["time"], encoding=encoding)
+            else:
+                with h5netcdf.File(self.temporary, "a") as f:
+                    first = self.rows
+                    f.resize_dimension("time", first + len(times))
+                    f.variables["time"][first:] = times
+                    for output in self.outputs:
+                        f.variables[output.variable][first:, ...] = _variable_values(
+                            output, self.coords, samples)
+        except BaseException:
+            self.temporary.unlink(missing_ok=True)
+            raise
+        self.rows += len(times)
+
+    def reader(self):
+        """The partial file opened lazily (xarray), for analyses before :meth:`finish`."""
+        return xr.open_dataset(self.temporary, engine="h5netcdf")
+
+    def finish(self, attrs: dict, keep: bool = True) -> Path | None:
+        """Write the final attributes and rename the file into place (keep=False: remove it)."""
+        import h5netcdf
+
+        if not keep or self.rows == 0 or not self.temporary.exists():
+            self.temporary.unlink(missing_ok=True)
+            return None
+        try:
+            with h5netcdf.File(self.temporary, "a") as f:
+                for key, value in attrs.items():
+                    f.attrs[key] = value
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(self.temporary, 0o666 & ~umask)
+            os.replace(self.temporary, self.path)
+        except BaseException:
+            self.temporary.unlink(missing_ok=True)
+            raise
+        return self.path
 
 
 def open_results(path: str | Path) -> xr.Dataset:

@@ -25,10 +25,13 @@ from pydantic import (
 from .contact.creep import CREEP_LAWS, creep_settings
 from .contact.polach import POLACH_2005_PARAMETERS
 from .drivetrain.check import check_description
+from .operation.route import Route, RouteDescription, RouteError, load_route
 from .tomlfile import read_toml
-from .traction.controller import AutomaticPlan, TablePlan
+from .traction.controller import AutomaticPlan, DriverPlan, TablePlan
 from .validation import error_lines, suggestion
 from .vehicle.description import Vehicle, VehicleError, load_vehicle
+from .components.train_consist import MAX_GROUPS
+from .vehicle.trains import TRAIN_TYPES
 
 MAX_POSITION = 99  # the schema's bound; a vehicle's own table sets the real one
 MAX_FIELD_WEAKENING = 20
@@ -53,9 +56,35 @@ NonNegative = Annotated[float, Field(ge=0.0)]
 Positive = Annotated[float, Field(gt=0.0)]
 
 
+class LineSupply(_Section):
+    """Substations feeding the catenary: the pantograph voltage falls with the line current and
+    the distance to them (locodyn.traction.supply). Defaults in data/trains.toml [supply]."""
+
+    substations: Annotated[list[float], Field(min_length=1, max_length=1000)]
+    """[m] chainages of the substations along the line, increasing; a train between two is fed
+    from both, beyond the last (or before the first) from that one alone."""
+    voltage: Annotated[float, Field(gt=0.0, le=5000.0)] | None = None
+    """[V] no-load voltage of the substations (default 3300 V)."""
+    internal_resistance: Annotated[float, Field(ge=0.0, le=10.0)] | None = None
+    """[Ω] internal resistance of each substation (default 0.06 Ω)."""
+    resistance_per_metre: Annotated[float, Field(gt=0.0, le=1e-2)] | None = None
+    """[Ω/m] catenary and rail return per metre of line (default 4.7e-5 Ω/m = 0.047 Ω/km)."""
+
+    @field_validator("substations")
+    @classmethod
+    def _increasing(cls, value):
+        for k in range(1, len(value)):
+            if not value[k] > value[k - 1]:
+                raise ValueError(f"substations[{k}] = {value[k]} m is not after substations[{k - 1}] = "
+                                 f"{value[k - 1]} m; give their chainages in increasing order")
+        return value
+
+
 class Line(_Section):
     voltage: Annotated[float, Field(gt=0.0, le=5000.0)] = 3000.0
-    """Line voltage at the pantograph [V]."""
+    """Line voltage at the pantograph [V] (without a supply)."""
+    supply: LineSupply | None = None
+    """Substations and catenary; the pantograph voltage then follows from them."""
 
 
 class RunningResistance(_Section):
@@ -66,9 +95,38 @@ class RunningResistance(_Section):
     c: NonNegative = 5.2e-6
 
 
+class TrainBrake(_Section):
+    """The trailing train's air brake; each value left out is the train type's (data/trains.toml)."""
+
+    position: Literal["G", "P"] | None = None
+    """Brake position: G (goods: slow filling and release) or P (passenger), UIC 540."""
+    material: Literal["cast-iron", "disc"] | None = None
+    """Cast-iron blocks (Karwatzki's friction) or disc pads (constant friction)."""
+    force_ratio: Annotated[float, Field(gt=0.0, le=2.0)] | None = None
+    """Block (pad) normal force at full cylinder pressure over the train's weight [1]."""
+    blocks_per_vehicle: Annotated[int, Strict(), Field(ge=1, le=64)] | None = None
+    pad_friction: Annotated[float, Field(gt=0.0, le=1.0)] = 0.35
+    """Friction coefficient of disc pads [1] (assumed: organic pads)."""
+    friction_radius_ratio: Annotated[float, Field(gt=0.0, le=1.0)] = 0.6
+    """Disc friction radius over wheel radius [1] (assumed)."""
+
+
 class Train(_Section):
     mass: NonNegative = 0.0
     """Mass of the trailing train [kg]; 0 = light engine."""
+    type: Literal[TRAIN_TYPES] = "mixed"
+    """Running resistance by train type: "mixed" (running_resistance a, b, c below), "passenger",
+    "freight-loaded", "freight-empty" (Davis 1926 per vehicle), "light-engine" (no train: the
+    locomotive with Davis's locomotive formula)."""
+    vehicle_mass: Annotated[float, Field(gt=0.0, le=5e5)] | None = None
+    """[kg] mass of one vehicle of the train (default the type's)."""
+    vehicle_length: Annotated[float, Field(gt=0.0, le=100.0)] | None = None
+    """[m] length of one vehicle over buffers (default the type's)."""
+    axles_per_vehicle: Annotated[int, Strict(), Field(ge=1, le=16)] | None = None
+    groups: Annotated[int, Strict(), Field(ge=1, le=MAX_GROUPS)] = 1
+    """The train as this many groups of its vehicles on couplers (in-train forces, the brake
+    pipe's propagation along it)."""
+    brake: TrainBrake = TrainBrake()
     grade: Annotated[float, Field(ge=-60.0, le=60.0)] = 0.0
     """Track grade [‰], positive uphill."""
     running_resistance: RunningResistance = RunningResistance()
@@ -77,6 +135,16 @@ class Train(_Section):
     """[N/m] lumped draw gear of the train; assumed."""
     coupler_damping: NonNegative = 5.0e5
     """[N·s/m] about 30 % of critical for a 1000 t train; assumed."""
+
+    @model_validator(mode="after")
+    def _type_fits(self):
+        if self.type == "light-engine" and self.mass > 0.0:
+            raise ValueError(f"type = 'light-engine' runs the locomotive alone: give mass = 0, not "
+                             f"{self.mass}")
+        if self.type not in ("mixed", "light-engine") and "running_resistance" in self.model_fields_set:
+            raise ValueError(f"running_resistance: the coefficients a, b, c go with type = 'mixed'; "
+                             f"type = {self.type!r} has its own formula (Davis 1926)")
+        return self
 
 
 class Rail(_Section):
@@ -153,14 +221,31 @@ def _increasing(entries):
     return entries
 
 
-class TableProgram(_Section):
+BrakeEntry = Annotated[tuple[Time, Annotated[float, Strict(False), Field(ge=0.0, le=1.0)]], Strict(False)]
+
+
+class _Braking(_Section):
+    brake: list[BrakeEntry] = []
+    """[[t, level], ...]: from time t [s] the brake valve commands level (0 release … 1 full
+    service application); the controller first returns to 0 and stays off."""
+    emergency_brake: Time | None = None
+    """[s] an emergency application at this time (controller off)."""
+
+    def brake_entries(self) -> tuple:
+        entries = [(float(t), float(level), False) for t, level in self.brake]
+        if self.emergency_brake is not None:
+            entries.append((float(self.emergency_brake), 1.0, True))
+        return tuple(sorted(entries))
+
+
+class TableProgram(_Braking):
     mode: Literal["table"]
     positions: Annotated[list[PositionEntry], Field(min_length=1)]
     """[[t, position], ...]: controller position held from time t [s] (0 = off)."""
     field_weakening: list[WeakeningEntry] = []
     """[[t, step], ...]: field-weakening step held from time t [s] (0 = full field)."""
 
-    _times_increase = field_validator("positions", "field_weakening")(_increasing)
+    _times_increase = field_validator("positions", "field_weakening", "brake")(_increasing)
 
     def position_at(self, t: float) -> int:
         return self.plan().position_at(t)
@@ -199,7 +284,7 @@ class TableProgram(_Section):
         return found
 
 
-class AutomaticProgram(_Section):
+class AutomaticProgram(_Braking):
     mode: Literal["automatic"]
     current_limit: Annotated[float, Field(gt=0.0, le=2000.0)]
     """[A] advance one position whenever the motor current is below this limit."""
@@ -209,6 +294,8 @@ class AutomaticProgram(_Section):
     """Highest field-weakening step to reach once at the final position."""
     start_time: Time = 0.0
     """[s] when the driver moves the controller to position 1."""
+
+    _times_increase = field_validator("brake")(_increasing)
 
     def plan(self, vehicle: Vehicle) -> AutomaticPlan:
         last, _, _ = controller_range(vehicle)
@@ -229,6 +316,61 @@ class AutomaticProgram(_Section):
             found.append(f"'program.field_weakening' = {self.field_weakening} needs final_position in "
                          f"{running}, not {final}")
         return found
+
+
+class DriverProgram(_Section):
+    """A driver runs the route ([route]): power, hold, coast, brake for the limits, stop."""
+
+    mode: Literal["driver"]
+    current_limit: Annotated[float, Field(gt=0.0, le=2000.0)]
+    """[A] automatic notching current limit when powering."""
+    final_position: Annotated[int, Field(ge=1, le=MAX_POSITION)] | None = None
+    """Last position to notch to; default the vehicle's highest."""
+    field_weakening: Annotated[int, Field(ge=0, le=MAX_FIELD_WEAKENING)] = 0
+    """Highest field-weakening step at the final position."""
+    planned_deceleration: Annotated[float, Field(gt=0.0, le=3.0)] | None = None
+    """[m/s²] deceleration of the driver's braking curves; default 0.3 for G-braked trains, 0.5
+    otherwise."""
+    response_time: Annotated[float, Field(ge=0.0, le=120.0)] | None = None
+    """[s] brake response the braking curves allow for; default from the brake position: the
+    pipe's propagation to the rear plus the cylinder's time to 63 % pressure."""
+    power_band: Annotated[float, Field(gt=0.0, le=50.0)] = 8.0
+    """[km/h] power again when the speed has fallen this far below the target."""
+    coast_band: Annotated[float, Field(ge=0.0, le=20.0)] = 1.0
+    """[km/h] shut off this far below the target."""
+    brake_band: Annotated[float, Field(ge=0.0, le=20.0)] = 3.0
+    """[km/h] brake when the speed is this far above the target (downhill, or for a restriction)."""
+
+    def plan(self, vehicle: Vehicle) -> DriverPlan:
+        last, _, _ = controller_range(vehicle)
+        return DriverPlan(self.current_limit, self.final_position or last, self.field_weakening)
+
+    def problems(self, vehicle: Vehicle) -> list[str]:
+        last, running, steps = controller_range(vehicle)
+        final = self.final_position or last
+        found = []
+        if final > last:
+            found.append(f"'program.final_position' = {final}: Input should be less than or equal to "
+                         f"{last} (the highest controller position of vehicle '{vehicle.name}')")
+        if self.field_weakening > steps:
+            found.append(f"'program.field_weakening' = {self.field_weakening}: Input should be less than "
+                         f"or equal to {steps} (the field-weakening steps of vehicle '{vehicle.name}')")
+        if self.field_weakening > 0 and final not in running:
+            found.append(f"'program.field_weakening' = {self.field_weakening} needs final_position in "
+                         f"{running}, not {final}")
+        return found
+
+    def brake_entries(self) -> tuple:
+        return ()
+
+
+class Brake(_Section):
+    """The air brake in a run that brakes (a brake entry, an emergency application, a driver)."""
+
+    locomotive: bool = True
+    """The locomotive's own brake on its wheelsets (needs the vehicle's [brake] section)."""
+    slide_protection: bool = False
+    """Wheel-slide protection on the locomotive's wheelsets (the EU07 has none)."""
 
 
 def controller_range(vehicle: Vehicle) -> tuple[int, tuple[int, ...], int]:
@@ -290,13 +432,21 @@ class Scenario(_Section):
     line: Line = Line()
     train: Train = Train()
     rail: Rail = Rail(condition="dry")
-    program: Annotated[TableProgram | AutomaticProgram, Field(discriminator="mode")]
+    program: Annotated[TableProgram | AutomaticProgram | DriverProgram, Field(discriminator="mode")]
     protection: Protection = Protection()
     solver: Solver = Solver()
     description: str = ""
+    initial_speed: Annotated[float, Field(ge=0.0, le=100.0)] = 0.0
+    """[m/s] speed of locomotive and train at the start (rolling, controller off)."""
+    route: RouteDescription | None = None
+    """The line run over: alignment (grade, curvature), speed limits, timetable stops."""
+    brake: Brake = Brake()
+    curve_resistance: bool = True
+    """Röckl's curve resistance on a route's curves."""
 
     _vehicle: Vehicle | None = PrivateAttr(default=None)
     _folder: str | None = PrivateAttr(default=None)
+    _route: Route | None = PrivateAttr(default=None)
 
     @model_validator(mode="after")
     def _sampling(self):
@@ -328,7 +478,37 @@ class Scenario(_Section):
             self._check_drive_trains(vehicle, folder)
         self._vehicle = vehicle
         self._folder = None if folder is None else str(folder)
+        self._check_operation(vehicle, folder)
         return self
+
+    def braking(self) -> bool:
+        """Whether the run uses the brake (a brake entry, an emergency application, a driver)."""
+        return bool(self.program.brake_entries()) or isinstance(self.program, DriverProgram)
+
+    def _check_operation(self, vehicle: Vehicle, folder) -> None:
+        """The route loads and fits; a driver has a route; a brake the vehicle can apply."""
+        if self.route is not None:
+            try:
+                self._route = load_route(self.route, folder)
+            except RouteError as exc:
+                raise ValueError(str(exc)) from None
+        if isinstance(self.program, DriverProgram) and self.route is None:
+            raise ValueError("'program.mode' = 'driver': the driver needs a [route] to drive")
+        if self.braking() and self.brake.locomotive and not vehicle.has("brake"):
+            raise ValueError(f"vehicle '{vehicle.name}' has no [brake] section, so its own brake "
+                             "cannot be applied; add one to the description or set "
+                             "brake.locomotive = false")
+        if self.route is not None and self.initial_speed > 0.0:
+            start = self._route.limit_at(self._route.start)
+            if self.initial_speed > start + 1e-9:
+                raise ValueError(f"'initial_speed' = {self.initial_speed} m/s: above the route's limit "
+                                 f"at its start, {start:.4g} m/s")
+
+    def route_description(self) -> Route | None:
+        """The built route, if the scenario runs over one."""
+        if self.route is None:
+            return None
+        return self._route if self._route is not None else load_route(self.route, self.folder())
 
     def _check_drive_trains(self, vehicle: Vehicle, folder) -> None:
         """Every flexible drive-train description loads and fits the coupled simulation."""
@@ -355,7 +535,7 @@ class Scenario(_Section):
 
     def plan(self):
         """The travel program as the controller's plain data."""
-        if isinstance(self.program, AutomaticProgram):
+        if isinstance(self.program, (AutomaticProgram, DriverProgram)):
             return self.program.plan(self.vehicle_description())
         return self.program.plan()
 

@@ -18,12 +18,27 @@ import xarray as xr
 
 from ._version import __version__
 from .contact.creep import CREEP_LAWS
-from .results import build_dataset
+from .results import StreamingWriter, build_dataset
 from .scenario import Scenario, ScenarioError, load_scenario, parse_scenario
 from .solver.segments import integrate, warm_up
 from .system.assembler import System
 from .system.codegen import Compiled, compile_system, fill_linear_block, userdata
-from .vehicle.longitudinal import FlexibleDriveChoice, Operation, TrainData, build_longitudinal
+from .mechanics.braking import MATERIALS, application_time_constant, brake_friction
+from .mechanics.resistance import davis_1926_coefficients
+from .operation.driver import DriverSettings
+from .scenario import DriverProgram
+from .vehicle.longitudinal import (
+    BrakeSetup,
+    FlexibleDriveChoice,
+    Operation,
+    SupplyData,
+    TrainBrakeSetup,
+    TrainData,
+    build_longitudinal,
+    initial_state,
+    locomotive_length,
+)
+from .vehicle.trains import train_data
 
 ABSOLUTE_TOLERANCE_FACTOR = 100.0  # atol_i = factor · rtol · typical scale of state i
 
@@ -62,6 +77,133 @@ def scenario_text(scenario: Scenario) -> str:
     return tomli_w.dumps(data)
 
 
+def train_setup(scenario: Scenario) -> TrainData | None:
+    """The trailing train as plain data: its type's resistance (Davis 1926 per vehicle, or the
+    scenario's a, b, c for "mixed"), its length and groups."""
+    train = scenario.train
+    if not train.mass > 0.0:
+        return None
+    kind = train_data(f"types.{train.type}")
+    vehicle_mass = train.vehicle_mass or kind["vehicle_mass"]
+    axles = train.axles_per_vehicle or kind["axles"]
+    if train.type == "mixed":
+        a, b, c = train.running_resistance.a, train.running_resistance.b, train.running_resistance.c
+    else:
+        a, b, c = davis_1926_coefficients(vehicle_mass, axles, kind["davis_linear"], kind["davis_air"],
+                                          kind["frontal_area"])
+    vehicles = train.mass / vehicle_mass
+    length = vehicles * (train.vehicle_length or kind["vehicle_length"])
+    return TrainData(train.mass, a, b, c, train.coupler_stiffness, train.coupler_damping,
+                     length=length, groups=train.groups)
+
+
+def brake_setup(scenario: Scenario) -> BrakeSetup | None:
+    """The air brake as plain data, for a run that brakes."""
+    if not scenario.braking():
+        return None
+    pipe = train_data("brake_pipe")
+    train = scenario.train
+    train_brake = None
+    if train.mass > 0.0:
+        kind = train_data(f"types.{train.type}")
+        choice = train.brake
+        position = train_data(f"brake_positions.{choice.position or kind['brake_position']}")
+        vehicle_mass = train.vehicle_mass or kind["vehicle_mass"]
+        groups = train.groups
+        blocks = (choice.blocks_per_vehicle or kind["blocks_per_vehicle"]) * train.mass / vehicle_mass
+        train_brake = TrainBrakeSetup(
+            normal_force=(choice.force_ratio or kind["brake_force_ratio"]) * train.mass
+            * 9.80665 / groups,
+            blocks=blocks / groups,
+            material=choice.material or kind["brake_material"],
+            pad_friction=choice.pad_friction,
+            radius_ratio=1.0 if (choice.material or kind["brake_material"]) == "cast-iron"
+            else choice.friction_radius_ratio,
+            application_time=position["application_time"],
+            release_time=position["release_time"])
+    return BrakeSetup(pipe["maximum_cylinder_pressure"], pipe["service_speed"], pipe["emergency_speed"],
+                      pipe["creep_speed"], train_brake, scenario.brake.locomotive,
+                      scenario.brake.slide_protection)
+
+
+def supply_setup(scenario: Scenario) -> SupplyData | None:
+    supply = scenario.line.supply
+    if supply is None:
+        return None
+    defaults = train_data("supply")
+    return SupplyData(
+        tuple(supply.substations),
+        supply.voltage if supply.voltage is not None else defaults["voltage"],
+        supply.internal_resistance if supply.internal_resistance is not None
+        else defaults["internal_resistance"],
+        supply.resistance_per_metre if supply.resistance_per_metre is not None
+        else defaults["resistance_per_metre"],
+        defaults["pantograph_offset"])
+
+
+def driver_settings(scenario: Scenario, train: TrainData | None, brakes: BrakeSetup) -> DriverSettings:
+    """The driver's habits from the program, with braking curves that fit the train's brake."""
+    program: DriverProgram = scenario.program
+    goods = brakes.train is not None and brakes.train.application_time > 10.0
+    deceleration = program.planned_deceleration or (0.3 if goods else 0.5)
+    if program.response_time is not None:
+        response = program.response_time
+    else:
+        length = locomotive_length(scenario.vehicle_description()) + (train.length if train else 0.0)
+        filling = (brakes.train.application_time if brakes.train is not None
+                   else scenario.vehicle_description()["brake.application_time"])
+        # the pipe's propagation to the rear, then the cylinder to 63 % (one time constant)
+        response = length / brakes.service_speed + application_time_constant(filling)
+    kmh = 1.0 / 3.6
+    return DriverSettings(planned_deceleration=deceleration, response_time=response,
+                          on_band=program.power_band * kmh, off_band=program.coast_band * kmh,
+                          brake_band=program.brake_band * kmh,
+                          full_service_deceleration=max(1.5 * deceleration, 0.4),
+                          full_service_table=full_service_table(scenario, train, brakes),
+                          levels=BRAKE_LEVELS)
+
+
+BRAKE_LEVELS = (0.0, 0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0)
+
+
+def full_service_table(scenario: Scenario, train: TrainData | None, brakes: BrakeSetup) -> tuple:
+    """((speed [m/s], deceleration [m/s²] at each of BRAKE_LEVELS), ...) as the driver reckons it on
+    level track: every block's friction at the speed and its force (Karwatzki), or the pads', and
+    the running resistance, over the train's mass with the locomotive's rotating parts."""
+    vehicle = scenario.vehicle_description()
+    ratio = [w / p for w, p in zip(vehicle.per_instance("drive.gear_teeth_wheel"),
+                                   vehicle.per_instance("drive.gear_teeth_pinion"))]
+    rotating = sum((j + e * i * i * m) / r ** 2 for j, e, i, m, r in zip(
+        vehicle.per_instance("wheelset.inertia"), vehicle.per_instance("drive.gear_efficiency"), ratio,
+        vehicle.per_instance("drive.rotor_inertia"), vehicle.per_instance("wheelset.radius")))
+    mass = vehicle["body.mass"] + (train.mass if train is not None else 0.0)
+    table = []
+    for speed in np.linspace(0.0, 45.0, 46):
+        resistance = vehicle["body.mass"] * 9.80665 * (
+            vehicle["running_resistance.a"] + vehicle["running_resistance.b"] * speed
+            + vehicle["running_resistance.c"] * speed ** 2)
+        if train is not None:
+            resistance += train.mass * 9.80665 * (train.coefficient_a + train.coefficient_b * speed
+                                                  + train.coefficient_c * speed ** 2)
+        row = []
+        for level in BRAKE_LEVELS:
+            force = resistance
+            if brakes.locomotive and vehicle.has("brake"):
+                material = MATERIALS[vehicle["brake.material"]]
+                ratio = 1.0 if material == MATERIALS["cast-iron"] else vehicle["brake.friction_radius_ratio"]
+                block = level * vehicle["brake.block_force"]
+                force += (vehicle.count("wheelset") * vehicle["brake.blocks_per_wheelset"] * block * ratio
+                          * brake_friction(material, block, speed, vehicle["brake.pad_friction"]))
+            if brakes.train is not None and train is not None:
+                t = brakes.train
+                block = level * t.normal_force / t.blocks
+                force += train.groups * level * t.normal_force * t.radius_ratio * brake_friction(
+                    MATERIALS[t.material], block, speed, t.pad_friction)
+            row.append(force / (mass + rotating))
+        table.append((float(speed), tuple(row)))
+    return tuple(table)
+
+
 def operation(scenario: Scenario) -> Operation:
     """What the scenario decides besides the vehicle, as the components' plain data."""
     train = scenario.train
@@ -72,12 +214,19 @@ def operation(scenario: Scenario) -> Operation:
         drive = FlexibleDriveChoice(options.model, options.max_frequency, options.static_correction,
                                     options.backlash, options.mesh_stiffness_variation,
                                     scenario.folder())
+    consist = train_setup(scenario)
+    brakes = brake_setup(scenario)
+    light_engine = None
+    if train.type == "light-engine":
+        vehicle = scenario.vehicle_description()
+        engine = train_data("light_engine")
+        light_engine = davis_1926_coefficients(vehicle["body.mass"], vehicle.count("wheelset"),
+                                               engine["davis_linear"], engine["davis_air"],
+                                               vehicle.get("body.frontal_area", 10.0))
     return Operation(
         line_voltage=scenario.line.voltage,
         grade=train.grade / 1000.0,
-        train=TrainData(train.mass, train.running_resistance.a, train.running_resistance.b,
-                        train.running_resistance.c, train.coupler_stiffness, train.coupler_damping)
-        if train.mass > 0.0 else None,
+        train=consist,
         static_friction=scenario.rail.polach_parameters()["static_friction"],
         creep_law=law,
         creep_settings=np.asarray(settings, float),
@@ -85,6 +234,15 @@ def operation(scenario: Scenario) -> Operation:
         overcurrent_trip=scenario.protection.overcurrent_trip,
         drive=drive,
         slip_protection=scenario.protection.slip_relay != "off",
+        initial_speed=scenario.initial_speed,
+        brakes=brakes,
+        brake_entries=scenario.program.brake_entries(),
+        route=scenario.route_description(),
+        curve_resistance=scenario.curve_resistance,
+        supply=supply_setup(scenario),
+        driver=driver_settings(scenario, consist, brakes) if isinstance(scenario.program, DriverProgram)
+        else None,
+        light_engine_resistance=light_engine,
     )
 
 
@@ -156,6 +314,9 @@ class _Hybrid:
         for h in self.system.hybrids:
             h.finish(t, y)
 
+    def done(self, t, y):
+        return any(h.done(t, y) for h in self.system.hybrids if hasattr(h, "done"))
+
 
 def run(scenario="eu07-startup", progress=None, overrides: dict | None = None, extend=None) -> xr.Dataset:
     """Simulate a scenario (or a built :class:`Simulation`) and return the results.
@@ -168,27 +329,56 @@ def run(scenario="eu07-startup", progress=None, overrides: dict | None = None, e
     return integrate_simulation(simulation, progress)
 
 
+def run_to_netcdf(scenario, path, progress=None, overrides: dict | None = None, extend=None):
+    """Simulate and stream the results to a netCDF-4 file as they go; return its path.
+
+    The samples go to a temporary file in the target's folder in chunks (memory stays bounded
+    whatever the duration), its attributes saying ``complete = 0`` until the run has ended; then
+    the final attributes are written and the file is renamed into place. A run that fails part-way
+    leaves everything up to the failure under the name, marked incomplete. ``scenario`` may be a
+    built :class:`Simulation`.
+    """
+    simulation = scenario if isinstance(scenario, Simulation) else build(scenario, overrides, extend)
+    writer = StreamingWriter(path, simulation.system.outputs, _static_variables(simulation),
+                             {**_attributes(simulation, None), "complete": 0,
+                              "message": "incomplete: the run was still being written"})
+    try:
+        result = _integrate(simulation, progress, sink=writer)
+    except BaseException as exc:
+        message = f"the run stopped with an error: {type(exc).__name__}: {exc}"
+        writer.finish({"complete": 0, "message": message}, keep=writer.rows > 0)
+        raise
+    attrs = _attributes(simulation, result)
+    with writer.reader() as partial:
+        attrs |= _envelope(partial, simulation)
+    return writer.finish(attrs)
+
+
 def integrate_simulation(simulation: Simulation, progress=None) -> xr.Dataset:
+    result = _integrate(simulation, progress)
+    return _dataset(simulation, result)
+
+
+def _integrate(simulation: Simulation, progress=None, sink=None):
     system, scenario = simulation.system, simulation.scenario
     y = np.zeros(system.state_count)
+    initial_state(system, scenario.initial_speed, y)
     for hybrid in system.hybrids:
         hybrid.start(y)
     compiled = simulation.compiled
-    result = integrate(
+    return integrate(
         compiled.rhs, compiled.events, system.event_directions, compiled.sample, simulation.userdata,
         y, _Hybrid(system), scenario.duration, scenario.output_interval, system.output_indices.size,
         scenario.solver.rtol, simulation.atol(), max_step=scenario.solver.max_step,
         max_order=simulation.max_order(), jacobian=compiled.jacobian, progress=progress,
-        describe_state=system.describe_state,
+        describe_state=system.describe_state, sink=sink,
     )
-    return _dataset(simulation, result)
 
 
-def _dataset(simulation: Simulation, result) -> xr.Dataset:
+def _attributes(simulation: Simulation, result) -> dict:
+    """The results' global attributes (those of the run's end: after it)."""
     system, scenario = simulation.system, simulation.scenario
     vehicle = scenario.vehicle_description()
-    log = sorted(entry for hybrid in system.hybrids for entry in hybrid.log())
-    duration = float(result.times[-1]) if len(result.times) else 0.0
     law = CREEP_LAWS[int(scenario.rail.creep_settings()[0])]
     attrs = {
         "title": "locodyn simulation results",
@@ -199,30 +389,57 @@ def _dataset(simulation: Simulation, result) -> xr.Dataset:
         "model": f"{scenario.model}, {scenario.drivetrain} drive train, {law} creep law with transient "
                  f"creepage",
         "drivetrain": scenario.drivetrain,
+        "compile_time": simulation.compile_time,
+        "state_count": system.state_count,
+    }
+    if result is None:
+        return attrs
+    log = sorted(entry for hybrid in system.hybrids for entry in hybrid.log())
+    duration = result.end_time if result.rows else 0.0
+    notes = sorted(entry for hybrid in system.hybrids if hasattr(hybrid, "notes")
+                   for entry in hybrid.notes())
+    attrs |= {
         "complete": int(result.complete),
         "message": result.message,
         "simulated_time": duration,
         "wall_time": result.wall_time,
-        "compile_time": simulation.compile_time,
         "real_time_factor": duration / result.wall_time if result.wall_time > 0 else 0.0,
         "events": "\n".join(f"{t:.3f} s: {what}" for t, what in log),
-        "state_count": system.state_count,
         "rhs_evaluations": int(result.statistics.get("rhs_evaluations", 0)),
         "jacobian_evaluations": system.jacobian_evaluations,
     }
-    protection = sorted(entry for hybrid in system.hybrids if hasattr(hybrid, "protection_log")
-                        for entry in hybrid.protection_log())
+    if notes:
+        attrs["operation_notes"] = "\n".join(f"{t:.3f} s: {what}" for t, what in notes)
     for hybrid in system.hybrids:
         if hasattr(hybrid, "extremes"):
             attrs.update(hybrid.extremes())
-    ds = build_dataset(system.outputs, result.times, result.samples, attrs)
-    radii = vehicle.per_instance("wheelset.radius")
-    ds["wheel_radius"] = xr.Variable(("wheelset",), np.asarray(radii, float),
-                                     attrs={"units": "m", "long_name": "nominal rolling radius"})
-    left = envelope_violations(ds, vehicle, protection)
-    ds.attrs["protection_events"] = "\n".join(f"{t:.3f} s: {what}" for t, what in protection)
-    ds.attrs["safe_envelope"] = "left" if left else "kept"
-    ds.attrs["envelope_violations"] = "\n".join(left)
+    return attrs
+
+
+def _static_variables(simulation: Simulation) -> dict:
+    """Variables without a time axis: the wheels' nominal radii."""
+    radii = simulation.scenario.vehicle_description().per_instance("wheelset.radius")
+    return {"wheel_radius": xr.Variable(("wheelset",), np.asarray(radii, float),
+                                        attrs={"units": "m", "long_name": "nominal rolling radius"})}
+
+
+def _envelope(ds, simulation: Simulation) -> dict:
+    """Protection events and what took the run out of the safe envelope, as attributes."""
+    system = simulation.system
+    protection = sorted(entry for hybrid in system.hybrids if hasattr(hybrid, "protection_log")
+                        for entry in hybrid.protection_log())
+    left = envelope_violations(ds, simulation.scenario.vehicle_description(), protection)
+    return {"protection_events": "\n".join(f"{t:.3f} s: {what}" for t, what in protection),
+            "safe_envelope": "left" if left else "kept",
+            "envelope_violations": "\n".join(left)}
+
+
+def _dataset(simulation: Simulation, result) -> xr.Dataset:
+    ds = build_dataset(simulation.system.outputs, result.times, result.samples,
+                       _attributes(simulation, result))
+    for name, variable in _static_variables(simulation).items():
+        ds[name] = variable
+    ds.attrs.update(_envelope(ds, simulation))
     return ds
 
 

@@ -21,9 +21,10 @@ def run(
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="netCDF file to write"),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bar"),
 ):
-    """Simulate a scenario and write the results as netCDF-4."""
-    from ..results import write_netcdf
-    from ..simulation import build, integrate_simulation
+    """Simulate a scenario and write the results as netCDF-4, streamed to the file as they go."""
+    import xarray as xr
+
+    from ..simulation import build, run_to_netcdf
     from ..summary import format_summary
 
     from ..scenario import load_scenario
@@ -42,13 +43,16 @@ def run(
     except KeyboardInterrupt:
         fail("interrupted while preparing the run; nothing was written", code=130)
     with progress_bar(simulation.scenario.duration, quiet) as progress:
-        dataset = integrate_simulation(simulation, progress=progress)
-    write_netcdf(dataset, target)
-    typer.echo(format_summary(dataset))
+        written = run_to_netcdf(simulation, target, progress=progress)
+    if written is None:
+        fail("the run produced no results; nothing was written", code=1)
+    with xr.open_dataset(written, engine="h5netcdf") as dataset:
+        typer.echo(format_summary(dataset))
+        attrs = dict(dataset.attrs)
     typer.echo(f"results: {target}")
-    if not dataset.attrs["complete"]:
-        raise typer.Exit(130 if "interrupted" in dataset.attrs["message"] else 1)
-    if dataset.attrs.get("safe_envelope") == "left":
+    if not attrs["complete"]:
+        raise typer.Exit(130 if "interrupted" in attrs["message"] else 1)
+    if attrs.get("safe_envelope") == "left":
         raise typer.Exit(3)
 
 

@@ -4,7 +4,7 @@
 component that contributes to it, is integrated into a state — a quadrature, which nothing reads
 back. ``energy_store``: one instance per stored energy (kinetic, potential, strain and magnetic),
 the sum of the components' contributions at each instant. Each instance's result variable is
-named after it (its label).
+its entry: name, units and long name (the builder gives the term's own).
 """
 
 from numba import njit
@@ -28,12 +28,12 @@ FLOW_KIND = Kind(
     states=FLOW_STATES,
     ports=FLOW_PORTS,
     stages=(Stage("integrate", integrate, reads=("power",), linear=False),),
-    outputs=(Output("{label}", "energy", "J", "accumulated energy"),),
+    outputs=(Output("{entry}", "energy", "J", "accumulated energy"),),
 )
 
 STORE_KIND = Kind(
     name="energy_store",
     description=__doc__,
     ports=(Port("energy", "J", "sum", "the stored energy, summed over the components"),),
-    outputs=(Output("{label}", "energy", "J", "stored energy"),),
+    outputs=(Output("{entry}", "energy", "J", "stored energy"),),
 )

@@ -10,6 +10,11 @@ Data blob per instance: the packed model (``ReducedDrivetrain.pack()``), then wo
 inputs (motor torque, left and right contact force) and its outputs. The wheel speeds do not
 depend on the inputs (the static correction acts on displacement outputs only), so they are
 evaluated with zero inputs before the motor torque is known.
+
+A friction brake's torque T on the wheelset enters as T/(2r) added to each wheel's contact-force
+input: the same torque about the axle, as the tangential force of a tread brake block at the rim
+(its reaction on the wheel's bearings is then taken at the contact point, an approximation for
+bearing forces; the torsional loads are exact).
 """
 
 from numba import njit
@@ -81,9 +86,10 @@ def speeds(t, y, dydt, s, p, l, x, d):
 def _inputs(i, s, p, l, d):
     o = int(l[i, L.data]) + int(p[i, P.packed_size])
     inputs = d[o:o + int(p[i, P.inputs])]
+    brake = 0.5 * s[l[i, L.brake_torque]] / p[i, P.wheel_radius]
     inputs[0] = s[l[i, L.motor_torque]]
-    inputs[1] = s[l[i, L.contact_force]]
-    inputs[2] = s[l[i, L.contact_force] + 1]
+    inputs[1] = s[l[i, L.contact_force]] + brake
+    inputs[2] = s[l[i, L.contact_force] + 1] + brake
     return inputs
 
 
@@ -140,10 +146,10 @@ KIND = Kind(
               rates=(), depends={port: ("modal_velocity",) for port in (
                   "motor_speed", "motor_speed_rigid", "wheel_speed", "wheel_angular_speed",
                   "wheelset_angular_speed")}),
-        Stage("rates", rates, reads=("motor_torque", "contact_force"),
+        Stage("rates", rates, reads=("motor_torque", "contact_force", "brake_torque"),
               writes=("gear_loss", "kinetic_energy", "elastic_energy"),
               depends={"rate:modal_displacement": ("modal_velocity",)}),
-        Stage("outputs", outputs, reads=("motor_torque", "contact_force"),
+        Stage("outputs", outputs, reads=("motor_torque", "contact_force", "brake_torque"),
               writes=("drivetrain_output", "gear_mesh_torque", "pinion_torque", "coupling_torque"),
               role="output"),
     ),

@@ -9,6 +9,8 @@ DRIVE_PORTS = (
     Port("motor_torque", "N m", "in", "electromagnetic torque on the rotor"),
     Port("contact_force", "N", "in", "longitudinal contact force on each wheel (forward positive)",
          count=2),
+    Port("brake_torque", "N m", "in", "friction brake torque on the wheelset, opposing its rotation "
+         "when positive", optional=True),
     Port("motor_speed", "rad/s", "out", "rotor angular speed"),
     Port("motor_speed_rigid", "rad/s", "out",
          "rotor speed of the drive's rigid rotation (what the relays see)"),

@@ -2,8 +2,9 @@
 
 The rotor and the wheelset turn together (ω_m = i ω), so the gear's efficiency and the reflected
 rotor inertia couple them algebraically and the kind owns the wheelset's rotation: one state, the
-wheelset angular speed ω (:mod:`locodyn.drivetrain.rigid`; DESIGN §4.2). Loads: the motor torque
-and the longitudinal contact forces of both wheels at the wheel radius.
+wheelset angular speed ω (:mod:`locodyn.drivetrain.rigid`; DESIGN §4.2). Loads: the motor torque,
+the longitudinal contact forces of both wheels at the wheel radius and a friction brake's torque
+on the wheelset.
 """
 
 from numba import njit
@@ -47,6 +48,7 @@ def rates(t, y, dydt, s, p, l, x, d):
         ratio = p[i, P.gear_ratio]
         efficiency = p[i, P.gear_efficiency]
         load = (s[l[i, L.contact_force]] + s[l[i, L.contact_force] + 1]) * p[i, P.wheel_radius]
+        load += s[l[i, L.brake_torque]]
         acceleration, pinion = rigid_drive_acceleration(
             s[l[i, L.motor_torque]], load, ratio, efficiency, p[i, P.rotor_inertia],
             p[i, P.wheelset_inertia],
@@ -67,7 +69,7 @@ KIND = Kind(
         Stage("speeds", speeds, rates=(), writes=("motor_speed", "motor_speed_rigid", "wheel_speed",
                                         "wheel_angular_speed", "wheelset_angular_speed",
                                         "kinetic_energy")),
-        Stage("rates", rates, reads=("motor_torque", "contact_force", "motor_speed"),
+        Stage("rates", rates, reads=("motor_torque", "contact_force", "motor_speed", "brake_torque"),
               writes=("pinion_torque", "gear_mesh_torque", "gear_loss")),
     ),
     outputs=DRIVE_OUTPUTS,

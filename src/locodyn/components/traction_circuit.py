@@ -26,6 +26,8 @@ PARAMETERS = (
     Parameter("shunt_resistance", "ohm", "field-weakening shunt of each group", discrete=True),
     Parameter("shunted", "1", "1 while field weakening is on", discrete=True),
     Parameter("active_branches", "1", "branches of the present connection", discrete=True),
+    Parameter("voltage_from_signal", "1", "1: the terminals see the pantograph voltage signal",
+              default=0.0),
 )
 STATES = (
     State("branch_current", "A", 100.0, "current of each parallel branch", count="branches"),
@@ -42,6 +44,8 @@ PORTS = (
     Port("motor_armature_inductance", "H", "in", "of each motor", count="motors"),
     Port("motor_field_resistance", "ohm", "in", "of each motor", count="motors"),
     Port("motor_field_inductance", "H", "in", "of each motor", count="motors"),
+    Port("pantograph_voltage", "V", "in", "voltage at the pantograph from the line supply",
+         optional=True),
     Port("line_power", "W", "add", "power taken from the line", optional=True),
     Port("rheostat_loss", "W", "add", "loss in rheostat, fixed and discharge resistors", optional=True),
     Port("shunt_loss", "W", "add", "loss in the field-weakening shunts", optional=True),
@@ -72,10 +76,7 @@ def currents(t, y, dydt, s, p, l, x, d):
             s[l[i, L.branch_current] + b] = current
             line_current += current
             rheostat += p[i, P.branch_resistance] * current * current
-        supply = p[i, P.supply_voltage]
-        s[l[i, L.line_current]] = line_current if supply > 0.0 else 0.0
-        s[l[i, L.line_voltage]] = supply
-        s[l[i, L.line_power]] += supply * line_current
+        s[l[i, L.line_current]] = line_current if p[i, P.supply_voltage] > 0.0 else 0.0
         s[l[i, L.rheostat_loss]] += rheostat
         if shunted:
             shunt = 0.0
@@ -83,6 +84,21 @@ def currents(t, y, dydt, s, p, l, x, d):
                 difference = branch_current[int(group_branch[g])] - y[x[i] + branches + g]
                 shunt += p[i, P.shunt_resistance] * difference * difference
             s[l[i, L.shunt_loss]] += shunt
+
+
+@njit(cache=True)
+def terminal(t, y, dydt, s, p, l, x, d):
+    """Voltage at the branch terminals (the controller's supply voltage, or the pantograph's
+    while the line breaker connects it) and the power taken from the line."""
+    for i in range(p.shape[0]):
+        supply = p[i, P.supply_voltage]
+        if p[i, P.voltage_from_signal] != 0.0:
+            supply = s[l[i, L.pantograph_voltage]] if supply > 0.0 else 0.0
+        s[l[i, L.line_voltage]] = supply
+        line_current = 0.0
+        for b in range(int(p[i, P.branches])):
+            line_current += s[l[i, L.branch_current] + b]
+        s[l[i, L.line_power]] += supply * line_current
 
 
 @njit(cache=True)
@@ -102,7 +118,7 @@ def rates(t, y, dydt, s, p, l, x, d):
             s[l[i, L.motor_field_resistance]:l[i, L.motor_field_resistance] + motors],
             s[l[i, L.motor_field_inductance]:l[i, L.motor_field_inductance] + motors],
             d[o:o + motors], d[o + motors:o + motors + groups], int(p[i, P.active_branches]),
-            p[i, P.supply_voltage], p[i, P.branch_resistance], p[i, P.shunt_resistance],
+            s[l[i, L.line_voltage]], p[i, P.branch_resistance], p[i, P.shunt_resistance],
             p[i, P.shunted] != 0.0, dydt[x[i]:first], dydt[first:first + groups],
         )
 
@@ -117,10 +133,12 @@ KIND = Kind(
     stages=(
         Stage("currents", currents, rates=(),
               writes=("armature_current", "field_current", "branch_current", "line_current",
-                      "line_voltage", "line_power", "rheostat_loss", "shunt_loss")),
+                      "rheostat_loss", "shunt_loss")),
+        Stage("terminal", terminal, rates=(), reads=("pantograph_voltage", "branch_current"),
+              writes=("line_voltage", "line_power")),
         Stage("rates", rates,
               reads=("motor_emf", "motor_armature_resistance", "motor_armature_inductance",
-                     "motor_field_resistance", "motor_field_inductance")),
+                     "motor_field_resistance", "motor_field_inductance", "line_voltage")),
     ),
     outputs=(
         Output("line_voltage", "line_voltage", "V", "line voltage at the pantograph"),

@@ -19,7 +19,7 @@ import numpy as np
 from numba import njit
 
 from ..traction.circuit import switched_currents
-from ..traction.controller import AutomaticPlan, ContactorDelays, Controller, TablePlan
+from ..traction.controller import AutomaticPlan, ContactorDelays, Controller, DriverPlan, TablePlan
 from .base import Event, Hybrid, Kind, Output, Parameter, Port, Stage, kind_columns
 from .traction_circuit import L as CIRCUIT_LINKS, P as CIRCUIT
 
@@ -42,6 +42,8 @@ PARAMETERS = (
     Parameter("peak_branch_time", "s", "when it was met", discrete=True),
     Parameter("peak_line_current", "A", "largest line current met in this segment", discrete=True),
     Parameter("peak_line_time", "s", "when it was met", discrete=True),
+    Parameter("step_back_current", "A", "a driver steps back above this current (0: never)",
+              discrete=True),
 )
 PORTS = (
     Port("branch_current", "A", "in", "current of each branch", count="branches"),
@@ -56,6 +58,7 @@ EVENTS = (
     Event("overspeed", -1, "a motor reaches its maximum speed"),
     Event("slip_pickup", -1, "motor speed spread reaches the slip relay's pick-up"),
     Event("slip_dropout", -1, "motor speed spread falls to the drop-out"),
+    Event("step_back", -1, "largest branch current rises through a driver's step-back current"),
 )
 P, L, _ = kind_columns(PARAMETERS, PORTS)
 
@@ -95,13 +98,14 @@ def events(t, y, g, s, p, l, x, d):
             slowest = min(slowest, speed)
         spread = fastest - slowest
         picked = p[i, P.slip_relay_picked] != 0.0
-        o = i * 5
+        o = i * 6
         g[o] = p[i, P.overcurrent_trip] - largest
         g[o + 1] = p[i, P.current_limit] - largest if p[i, P.notch_armed] != 0.0 else 1.0
         g[o + 2] = p[i, P.maximum_motor_speed] - fastest if p[i, P.overspeed_armed] != 0.0 else 1.0
         g[o + 3] = (p[i, P.slip_relay_pickup] - spread
                     if p[i, P.slip_relay_armed] != 0.0 and not picked else 1.0)
         g[o + 4] = spread - p[i, P.slip_relay_dropout] if picked else 1.0
+        g[o + 5] = p[i, P.step_back_current] - largest if p[i, P.step_back_current] > 0.0 else 1.0
 
 
 @dataclass(frozen=True)
@@ -121,7 +125,7 @@ class CircuitProgram:
     shunts: tuple
     fixed_resistance: float
     discharge_resistance: float
-    plan: TablePlan | AutomaticPlan
+    plan: TablePlan | AutomaticPlan | DriverPlan
     delays: ContactorDelays
     circuit: str
     motor_group: tuple = ()  # field group (0-based) of each motor
@@ -199,6 +203,9 @@ class ControlHybrid(Hybrid):
         q[P.controller_position] = c.position
         q[P.field_weakening_step] = c.weakening
         q[P.line_breaker_closed] = float(c.breaker_closed)
+        # a driver steps back half-way between the notching limit and the trip
+        q[P.step_back_current] = (0.5 * (q[P.current_limit] + q[P.overcurrent_trip])
+                                  if c.step_back_armed else 0.0)
 
     def start(self, y) -> None:
         self.peaks = {"peak_armature_current": 0.0, "peak_line_current": 0.0}
@@ -258,7 +265,23 @@ class ControlHybrid(Hybrid):
         elif event == "overspeed":
             self.tables.p[row, P.overspeed_armed] = 0.0
             controller.overspeed(t, float(self.tables.p[row, P.maximum_motor_speed]))
+        elif event == "step_back":
+            controller.current_too_high(t)
         self._apply(unit, y)
+
+    def command_power(self, t: float, y) -> None:
+        """A driver asks for power at t [s] (see :meth:`Controller.command_power`)."""
+        self._keep_peaks(t, y)
+        for unit in self.units:
+            unit[3].command_power(t)
+            self._apply(unit, y)
+
+    def command_off(self, t: float, y) -> None:
+        """Shut off at t [s]: every controller back to 0 through its contactor sequence."""
+        self._keep_peaks(t, y)
+        for unit in self.units:
+            unit[3].command_off(t)
+            self._apply(unit, y)
 
     def log(self) -> list:
         return [entry for unit in self.units for entry in unit[3].log]

@@ -7,9 +7,15 @@ The discrete part of a model (controller, relays) is a *hybrid* object with
 - ``at_event(index, t, y)``: act on a root of the compiled event function;
 - ``finish(t, y)`` (optional): the run ended at t.
 
+- ``done(t, y)`` (optional): True when the run has reached its end before the duration (a
+  route driven to its end).
+
 The compiled root functions read from the parameters which events are armed. Each segment is one
-CVODE solve over the output times inside it; the results are sampled by the model's compiled
-``sample(times, states, userdata, samples, first_index)`` into a preallocated (time, column) array.
+CVODE solve over the output times inside it (at most ``MAX_SEGMENT_ROWS`` of them: a longer
+stretch is solved in parts, so memory stays bounded); the results are sampled by the model's
+compiled ``sample(times, states, userdata, samples, first_index)`` into a preallocated
+(time, column) array — the whole run's, or, given a ``sink``, a chunk of ``chunk_rows`` rows
+handed to ``sink.write(times, samples)`` whenever it is full and at the end.
 """
 
 from __future__ import annotations
@@ -22,17 +28,54 @@ import numpy as np
 from sksundae.cvode import CVODE
 
 ROOT_RETURN = 2  # CVODE status: stopped at a root of the event functions
+MAX_SEGMENT_ROWS = 20000  # output times per CVODE solve; beyond, the stretch is solved in parts
+CHUNK_ROWS = 20000  # rows of the sample buffer handed to a sink at a time
 
 
 @dataclass
 class IntegrationResult:
-    times: np.ndarray
-    samples: np.ndarray  # (output time, result column)
+    times: np.ndarray  # with a sink: empty (the sink has them)
+    samples: np.ndarray  # (output time, result column); with a sink: empty
     final_state: np.ndarray
     complete: bool
     message: str
     wall_time: float
     statistics: dict = field(default_factory=dict)
+    rows: int = 0  # output times sampled
+    end_time: float = 0.0  # [s] time of the last sample
+
+
+class _Samples:
+    """The sample rows: all of them (no sink), or a chunk passed to the sink when full."""
+
+    def __init__(self, times, columns, sink, chunk_rows):
+        self.times = times
+        self.sink = sink
+        rows = times.size if sink is None else max(1, min(chunk_rows, times.size))
+        self.buffer = np.zeros((rows, columns))
+        self.start = 0  # output index of the buffer's first row
+        self.filled = 0  # rows of the buffer written
+
+    def add(self, sample, indices, states, userdata) -> None:
+        """Sample consecutive output indices at the given states (one row each)."""
+        k, n = 0, indices.size
+        while k < n:
+            offset = int(indices[k]) - self.start
+            room = self.buffer.shape[0] - offset
+            if room <= 0:
+                self.flush()
+                continue
+            m = min(room, n - k)
+            sample(self.times[indices[k:k + m]], states[k:k + m], userdata, self.buffer, offset)
+            self.filled = offset + m
+            k += m
+
+    def flush(self) -> None:
+        if self.sink is None or self.filled == 0:
+            return
+        self.sink.write(self.times[self.start:self.start + self.filled], self.buffer[:self.filled])
+        self.start += self.filled
+        self.filled = 0
 
 
 def output_count(duration: float, output_interval: float) -> int:
@@ -58,12 +101,18 @@ def integrate(
     jacobian=None,
     progress=None,
     describe_state=None,
+    sink=None,
+    chunk_rows=CHUNK_ROWS,
 ):
-    """Integrate from t = 0 to duration [s]; a solver failure ends the run early (``complete``)."""
+    """Integrate from t = 0 to duration [s]; a solver failure ends the run early (``complete``).
+
+    sink: an object with ``write(times, samples)`` receiving the samples in chunks of
+    ``chunk_rows`` rows as the run goes; without one, the result holds them all.
+    """
     started = _time.perf_counter()
     count = output_count(duration, output_interval)
     times = np.arange(count) * output_interval
-    samples = np.zeros((count, output_columns))
+    samples = _Samples(times, output_columns, sink, chunk_rows)
     if event_directions:
         events.terminal = [True] * len(event_directions)
         events.direction = list(event_directions)
@@ -75,7 +124,7 @@ def integrate(
     y = np.array(y0, dtype=float)
     t = 0.0
     hybrid.at_time(0.0, y)
-    sample(times[:1], y[None, :], userdata, samples, 0)
+    samples.add(sample, np.zeros(1, dtype=np.int64), y[None, :], userdata)
     next_index = 1
     segments = 0
     evaluations = 0
@@ -83,8 +132,14 @@ def integrate(
     try:
         while next_index < count:
             segment_end = min(duration, hybrid.next_time(t))
-            inside = times[next_index:][times[next_index:] < segment_end - 1e-12]
-            tspan = np.concatenate(([t], inside[inside > t + 1e-12], [segment_end]))
+            stop = int(np.searchsorted(times, segment_end - 1e-12, side="left"))
+            inside = times[next_index:stop]
+            inside = inside[inside > t + 1e-12]
+            part_end = segment_end
+            if inside.size > MAX_SEGMENT_ROWS:  # solve the stretch in parts of bounded memory
+                part_end = float(inside[MAX_SEGMENT_ROWS])
+                inside = inside[:MAX_SEGMENT_ROWS]
+            tspan = np.concatenate(([t], inside, [part_end]))
             result = solver.solve(tspan, y)
             segments += 1
             evaluations += int(result.nfev)
@@ -95,9 +150,9 @@ def integrate(
             rows = rows[(rows > 0) | (reached[rows] > t + 1e-12)]
             rows = rows[np.round(reached[rows] / output_interval).astype(int) >= next_index]
             if rows.size:
-                indices = np.round(reached[rows] / output_interval).astype(int)
+                indices = np.round(reached[rows] / output_interval).astype(np.int64)
                 indices = indices[indices < count]
-                sample(times[indices], states[rows[: indices.size]], userdata, samples, int(indices[0]))
+                samples.add(sample, indices, states[rows[: indices.size]], userdata)
                 next_index = int(indices[-1]) + 1
             t = float(reached[-1])
             y = np.array(states[-1], dtype=float)
@@ -114,18 +169,24 @@ def integrate(
                 progress(t)
             if t >= duration - 1e-12:
                 break
+            if hasattr(hybrid, "done") and hybrid.done(t, y):
+                break
     except KeyboardInterrupt:  # keep what was computed, marked incomplete
         complete, message = False, f"interrupted by the user at t = {t:.6g} s"
     if hasattr(hybrid, "finish"):
         hybrid.finish(t, y)
+    samples.flush()
+    kept = slice(0, next_index) if sink is None else slice(0, 0)
     return IntegrationResult(
-        times=times[:next_index],
-        samples=samples[:next_index],
+        times=times[kept],
+        samples=samples.buffer[kept],
         final_state=y,
         complete=complete,
         message=message,
         wall_time=_time.perf_counter() - started,
         statistics={"segments": segments, "rhs_evaluations": evaluations},
+        rows=next_index,
+        end_time=float(times[next_index - 1]),
     )
 
 

@@ -7,6 +7,11 @@ overcurrent relay opens the line breaker; the controller then returns to positio
 In automatic notching the wheel-slip relay (motor speeds differing by more than its pick-up value)
 stops notching and steps the controller down, one step per down-delay, until the relay drops out;
 notching resumes a step delay later.
+
+A driver (:class:`DriverPlan`) commands the controller instead of a fixed program: ``command_power``
+notches up automatically to the plan's final position, ``command_off`` returns the controller to 0
+through its contactor sequence, one step per down-delay (field weakening first). ``command_off``
+also stops a table or automatic program for good, as a brake application does.
 """
 
 from __future__ import annotations
@@ -56,6 +61,21 @@ class AutomaticPlan:
     start_time: float = 0.0
 
 
+BACK_OFF_TIME = 20.0
+"""[s] after stepping back for a high current, a driver waits this long before notching up again
+(assumed: long enough for the speed to change, so the controller does not hunt between steps)."""
+
+
+@dataclass(frozen=True)
+class DriverPlan:
+    """A driver's control: notching up at current_limit [A] to final_position and
+    field_weakening when told to power, back to 0 when told to shut off."""
+
+    current_limit: float
+    final_position: int
+    field_weakening: int = 0
+
+
 @dataclass
 class ContactorDelays:
     first: float  # [s] from the driver's command to the first position
@@ -73,7 +93,7 @@ class Controller:
     The overcurrent and overspeed relays open the line breaker in every program.
     """
 
-    program: TablePlan | AutomaticPlan
+    program: TablePlan | AutomaticPlan | DriverPlan
     delays: ContactorDelays
     slip_protection: bool = True
     position: int = 0
@@ -86,21 +106,30 @@ class Controller:
     slip_relay_picked: bool = False
     _next_down: float = math.inf
     _recovering: bool = False  # a table program climbing back after the slip relay
+    powering: bool = True  # notching up (automatic, driver) or following the table
+    _shutting_off: bool = False  # returning to 0 through the contactor sequence
+    _next_off: float = math.inf
 
     def __post_init__(self):
         if isinstance(self.program, AutomaticPlan):
             self._ready_time = self.program.start_time + self.delays.first
+        elif isinstance(self.program, DriverPlan):
+            self.powering = False
         else:
             self.position = self.program.position_at(0.0)
             self.weakening = self.program.weakening_at(0.0)
 
     @property
     def automatic(self) -> bool:
-        return isinstance(self.program, AutomaticPlan)
+        return isinstance(self.program, (AutomaticPlan, DriverPlan))
 
     def next_time(self, t: float) -> float:
         """The next time after t [s] at which the controller acts by itself (inf if none)."""
         if not self.breaker_closed:
+            return math.inf
+        if self._shutting_off:
+            return self._next_off if self._next_off > t else math.inf
+        if not self.powering:
             return math.inf
         if self.slip_relay_picked:
             return self._next_down if self._next_down > t else math.inf
@@ -148,6 +177,12 @@ class Controller:
         """Act at a scheduled time t [s]; largest_current [A] is the largest motor current now."""
         if not self.breaker_closed:
             return
+        if self._shutting_off:
+            if t >= self._next_off - 1e-12:
+                self._step_off(t)
+            return
+        if not self.powering:
+            return
         if self.slip_relay_picked:
             if t >= self._next_down:
                 self._step_down(t)
@@ -162,6 +197,66 @@ class Controller:
         else:
             self.waiting_for_current = True
 
+    def command_power(self, t: float) -> None:
+        """The driver asks for power at t [s]: notch up automatically from where the controller is
+        (a driver plan only; the first step after the first-step delay from position 0)."""
+        if not isinstance(self.program, DriverPlan) or not self.breaker_closed:
+            return
+        if self.powering and not self._shutting_off:
+            return
+        self.powering = True
+        self._shutting_off = False
+        self._next_off = math.inf
+        self.waiting_for_current = False
+        self._ready_time = t + (self.delays.first if self.position == 0 else self.delays.step)
+        self.log.append((t, "driver: power"))
+
+    @property
+    def step_back_armed(self) -> bool:
+        """A driver watches the ammeter while notching up or running on power."""
+        return (isinstance(self.program, DriverPlan) and self.powering and self.breaker_closed
+                and not self._shutting_off and not self.slip_relay_picked
+                and (self.position > 1 or self.weakening > 0))
+
+    def current_too_high(self, t: float) -> None:
+        """The current rose well above the notching limit (a driver's plan): one step back, field
+        weakening first; notching resumes after BACK_OFF_TIME once the current is below the limit."""
+        if not self.step_back_armed:
+            return
+        if self.weakening > 0:
+            self.weakening -= 1
+        else:
+            self.position -= 1
+        self.waiting_for_current = False
+        self._ready_time = t + BACK_OFF_TIME
+        self.log.append((t, f"driver: current high, back to position {self.position}, field "
+                            f"weakening {self.weakening}"))
+
+    def command_off(self, t: float) -> None:
+        """Shut off at t [s]: back to 0 through the contactor sequence, one step now and one per
+        down-delay after it. A table or automatic program stays off from now on."""
+        if not self.powering and not self._shutting_off and self.position == 0 and self.weakening == 0:
+            return
+        self.powering = False
+        self.waiting_for_current = False
+        self._recovering = False
+        self.log.append((t, "controller shut off"))
+        if self.position > 0 or self.weakening > 0:
+            self._shutting_off = True
+            self._step_off(t)
+
+    def _step_off(self, t: float) -> None:
+        if self.weakening > 0:
+            self.weakening -= 1
+        elif self.position > 0:
+            self.position -= 1
+        self.log.append((t, f"position {self.position}, field weakening {self.weakening}"))
+        if self.position == 0 and self.weakening == 0:
+            self._shutting_off = False
+            self._next_off = math.inf
+        else:
+            self._next_off = t + self.delays.down
+
     def _step_down(self, t: float) -> None:
         if self.weakening > 0:
             self.weakening -= 1
@@ -173,6 +268,9 @@ class Controller:
     def slip_detected(self, t: float) -> None:
         """The wheel-slip relay picked up at t [s]."""
         if not (self.slip_protection and self.breaker_closed):
+            return
+        if not self.powering:  # shutting off, or off: the relay has nothing to step down
+            self.protection_log.append((t, "wheel-slip relay picked up"))
             return
         self.slip_relay_picked = True
         self.waiting_for_current = False
@@ -197,7 +295,7 @@ class Controller:
 
     @property
     def notch_armed(self) -> bool:
-        return self.automatic and self.waiting_for_current and self.breaker_closed
+        return self.automatic and self.waiting_for_current and self.breaker_closed and self.powering
 
     @property
     def slip_relay_active(self) -> bool:
@@ -205,6 +303,8 @@ class Controller:
 
     def _open_breaker(self, t: float, why: str) -> None:
         self.breaker_closed = False
+        self._shutting_off = False
+        self._next_off = math.inf
         self.position = 0
         self.weakening = 0
         self.waiting_for_current = False

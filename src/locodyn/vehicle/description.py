@@ -84,6 +84,9 @@ SECTIONS: dict[str, tuple[str | None, dict[str, Spec]]] = {
         "traction_linkage_height": Spec("m", "bogie-to-body traction linkage above rail", **NONNEGATIVE),
         "bogie_pivot_distance": Spec("m", "distance between the bogie pivots", **POSITIVE),
         "bogie_wheelbase": Spec("m", "wheelbase of a bogie", **POSITIVE),
+        "length": Spec("m", "length over buffers", optional=True, **POSITIVE),
+        "frontal_area": Spec("m^2", "frontal area, for the air resistance of a light engine",
+                             optional=True, **POSITIVE),
     }),
     "wheelset": ("count", {
         "count": Spec("1", "number of wheelsets", kind="integer", minimum=1, maximum=12),
@@ -136,6 +139,23 @@ SECTIONS: dict[str, tuple[str | None, dict[str, Spec]]] = {
         "b": Spec("s/m", "Davis b per unit weight", **NONNEGATIVE),
         "c": Spec("s^2/m^2", "Davis c per unit weight", **NONNEGATIVE),
     }),
+    "brake": (None, {
+        "material": Spec("", "\"cast-iron\" blocks on the treads or \"disc\" pads", kind="text"),
+        "blocks_per_wheelset": Spec("1", "blocks (pads) acting on each wheelset", kind="integer",
+                                    minimum=1),
+        "block_force": Spec("N", "normal force of one block (pad) at full cylinder pressure",
+                            **POSITIVE),
+        "maximum_cylinder_pressure": Spec("Pa", "brake-cylinder pressure of a full application",
+                                          **POSITIVE),
+        "application_time": Spec("s", "time to 95 % of the full cylinder pressure", **POSITIVE),
+        "release_time": Spec("s", "time from full pressure to 0.4 bar", **POSITIVE),
+        "pad_friction": Spec("1", "friction coefficient of disc pads", **FRACTION),
+        "friction_radius_ratio": Spec("1", "disc friction radius over wheel radius", **FRACTION),
+        "slide_on": Spec("1", "wheel-slide protection: slip at which it vents a cylinder", **FRACTION),
+        "slide_off": Spec("1", "slip at which it lets the cylinder refill (< slide_on)", **FRACTION),
+        "vent_time_constant": Spec("s", "time constant of the dump valve venting a cylinder",
+                                   **POSITIVE),
+    }),
     "contact": (None, {
         "rail_crown_radius": Spec("m", "rail head crown radius", **POSITIVE),
         "wheel_transverse_radius": Spec("m", "wheel tread transverse radius (inf: conical)", above=0.0,
@@ -145,6 +165,8 @@ SECTIONS: dict[str, tuple[str | None, dict[str, Spec]]] = {
         "poisson_ratio": Spec("1", "Poisson's ratio", minimum=0.0, below=0.5),
     }),
 }
+OPTIONAL_SECTIONS = ("brake",)
+"""Sections a vehicle may leave out (a vehicle without them cannot do what they describe)."""
 CONNECTION = {
     "groups": Spec("1", "field groups (1-based) in each parallel branch", kind="groups"),
     "positions": Spec("1", "first and last controller position of the connection", kind="range"),
@@ -277,7 +299,8 @@ VehicleSchema = create_model(
         lambda self: _raise_problems(self, _consistency(self)))},
     name=(str, Field(min_length=1)),
     description=(str, ""),
-    **{name: (model, ...) for name, model in _SECTION_MODELS.items()},
+    **{name: ((model | None, None) if name in OPTIONAL_SECTIONS else (model, ...))
+       for name, model in _SECTION_MODELS.items()},
 )
 
 
@@ -342,6 +365,12 @@ def _consistency(v) -> list[str]:
     if not low <= nominal <= high:
         problems.append(f"'circuit.line_voltage_*': minimum {low} ≤ nominal {nominal} ≤ maximum {high} "
                         f"is needed")
+    if v.brake is not None:
+        if v.brake.material.value not in ("cast-iron", "disc"):
+            problems.append(f"'brake.material' = {v.brake.material.value!r}: allowed: cast-iron, disc")
+        if not v.brake.slide_off.value < v.brake.slide_on.value:
+            problems.append(f"'brake.slide_off' = {v.brake.slide_off.value}: must be below "
+                            f"brake.slide_on = {v.brake.slide_on.value}")
     if not v.body.carbody_mass.value < v.body.mass.value:
         problems.append(f"'body.carbody_mass' = {v.body.carbody_mass.value}: must be below the vehicle's "
                         f"mass {v.body.mass.value}")
@@ -372,6 +401,16 @@ class Vehicle:
     path: Path
     schema: BaseModel  # VehicleSchema
     data: dict  # the TOML data as read, overrides applied
+
+    def has(self, key: str) -> bool:
+        """Whether the description gives this value (or, for a bare name, this section)."""
+        section, _, name = key.partition(".")
+        part = getattr(self.schema, section, None)
+        return part is not None and (not name or getattr(part, name, None) is not None)
+
+    def get(self, key: str, default=None):
+        """The value of key, or default where the description leaves it out."""
+        return self[key] if self.has(key) else default
 
     def _entry(self, key: str) -> Value:
         section, _, name = key.partition(".")
@@ -411,6 +450,8 @@ class Vehicle:
     def entries(self):
         """(dotted name, value, units, source) of every value, in file order."""
         for section in SECTIONS:
+            if getattr(self.schema, section) is None:
+                continue
             for key in SECTIONS[section][1]:
                 entry = getattr(getattr(self.schema, section), key)
                 if entry is not None:

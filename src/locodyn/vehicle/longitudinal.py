@@ -18,26 +18,37 @@ import numpy as np
 
 from ..components import (
     bogie_load_transfer,
+    driver,
     energy,
     flexible_drive,
+    line_supply,
     longitudinal_body,
     rigid_drive,
     rolling_contact,
+    route_status,
     running_resistance,
     traction_circuit,
     traction_control,
     traction_motor,
     trailing_train,
+    train_brake,
+    train_consist,
+    wheelset_brake,
     wheelset_rotation,
 )
+from ..components.brake_pipe import BrakeUnit
 from ..constants import SIDES, STANDARD_GRAVITY
 from ..contact.hertz import hertz
 from ..contact.kalker import kalker_coefficients
 from ..contact.transient_creep import relaxation_length_factor
 from ..drivetrain.check import check_description
 from ..drivetrain.reduction import ReducedDrivetrain
+from ..mechanics.braking import MATERIALS, application_time_constant, release_time_constant
+from ..mechanics.route_forces import WORKSPACE, body_on_route, elevation_integrals
+from ..operation.driver import Driver, DriverSettings
+from ..operation.route import Route
 from ..system.assembler import SystemBuilder
-from ..traction.controller import AutomaticPlan, ContactorDelays, TablePlan
+from ..traction.controller import AutomaticPlan, ContactorDelays, DriverPlan, TablePlan
 from .description import Vehicle, VehicleError
 
 CREEP_SPEED = 0.02  # [m/s] speed below which running resistance fades to a static friction
@@ -56,7 +67,15 @@ ENERGY_FLOWS = {
     "running_resistance_work": "work against running resistance",
     "coupler_damping_loss": "coupler damper loss",
     "switching_loss": "energy of the inductive currents lost in the contactors' arcs at a switching",
+    "brake_loss": "friction brake loss of locomotive and train (brake force times sliding speed)",
+    "curve_resistance_work": "work against the curve resistance on a route",
 }
+# with a line supply, upstream of the pantograph: substation_energy = line_energy + supply_loss
+SUPPLY_FLOWS = {
+    "substation_energy": "energy delivered by the substations",
+    "supply_loss": "ohmic loss in substations, catenary and rail return",
+}
+DEFAULT_LOCOMOTIVE_LENGTH = 16.0  # [m] for a vehicle description without body.length
 ENERGY_STORES = {
     "kinetic_energy": "kinetic energy of all masses and rotors",
     "potential_energy": "potential energy of locomotive and train on the grade",
@@ -66,7 +85,8 @@ ENERGY_STORES = {
 
 @dataclass(frozen=True)
 class TrainData:
-    """The trailing train: mass [kg], Davis a [1], b [s/m], c [s²/m²], coupler [N/m], [N·s/m]."""
+    """The trailing train: mass [kg], Davis a [1], b [s/m], c [s²/m²], coupler [N/m], [N·s/m];
+    length [m] over buffers and groups of vehicles (for a route and for its brake)."""
 
     mass: float
     coefficient_a: float
@@ -74,6 +94,51 @@ class TrainData:
     coefficient_c: float
     coupler_stiffness: float
     coupler_damping: float
+    length: float = 0.0
+    groups: int = 1
+
+
+@dataclass(frozen=True)
+class TrainBrakeSetup:
+    """The train's air brake: block (pad) normal force at full pressure [N] and blocks per group
+    of its vehicles, material ("cast-iron" or "disc"), pad friction and friction radius ratio [1],
+    cylinder time constants [s] of its brake position."""
+
+    normal_force: float
+    blocks: float
+    material: str
+    pad_friction: float
+    radius_ratio: float
+    application_time: float
+    release_time: float
+
+
+@dataclass(frozen=True)
+class BrakeSetup:
+    """The air brake of a run: the brake pipe (largest cylinder pressure [Pa], propagation speeds
+    of a service and an emergency application [m/s], static-friction creep speed [m/s]), the
+    train's brake (None: none), whether the locomotive's own brake is in use and its wheel-slide
+    protection."""
+
+    maximum_pressure: float
+    service_speed: float
+    emergency_speed: float
+    creep_speed: float
+    train: TrainBrakeSetup | None = None
+    locomotive: bool = True
+    slide_protection: bool = False
+
+
+@dataclass(frozen=True)
+class SupplyData:
+    """The line supply: substations' chainages [m], no-load voltage [V], internal resistance [Ω],
+    catenary and rail resistance [Ω/m], pantograph behind the locomotive's front [m]."""
+
+    substations: tuple
+    voltage: float
+    internal_resistance: float
+    resistance_per_metre: float
+    pantograph_offset: float
 
 
 @dataclass(frozen=True)
@@ -96,7 +161,11 @@ class Operation:
     line_voltage [V]; grade [1] rise over run; train None for a light engine; static_friction
     μ0 [1], creep_law id and creep_settings of the contact library; plan of the controller;
     overcurrent_trip [A] (None: the vehicle's); drive "rigid" or a :class:`FlexibleDriveChoice`;
-    slip_protection: the wheel-slip relay in service.
+    slip_protection: the wheel-slip relay in service; initial_speed [m/s] of the run's start;
+    brakes: the air brake (None: no brake in the model); brake_entries: a travel program's brake
+    commands; route: the line run over (grade and curvature from its packed track);
+    curve_resistance on a route; supply: the line supply (None: the controller's constant line
+    voltage); driver: the driver's settings for a route (the plan is then a DriverPlan).
     """
 
     line_voltage: float
@@ -109,6 +178,14 @@ class Operation:
     overcurrent_trip: float | None = None
     drive: str | FlexibleDriveChoice = "rigid"
     slip_protection: bool = True
+    initial_speed: float = 0.0
+    brakes: BrakeSetup | None = None
+    brake_entries: tuple = ()  # ((t [s], level [1], emergency), ...) of a travel program
+    route: Route | None = None
+    curve_resistance: bool = True
+    supply: SupplyData | None = None
+    driver: DriverSettings | None = None
+    light_engine_resistance: tuple | None = None  # Davis (a, b, c) replacing the vehicle's
 
 
 @dataclass(frozen=True)
@@ -236,19 +313,25 @@ def build_longitudinal(vehicle: Vehicle, operation: Operation) -> SystemBuilder:
         "carbody_centre_of_gravity_height": vehicle["body.carbody_centre_of_gravity_height"],
         "pivot_distance": vehicle["body.bogie_pivot_distance"], "wheelbase": vehicle["body.bogie_wheelbase"],
     }, data=np.zeros(2))
-    train = None
-    if operation.train is not None and operation.train.mass > 0.0:
-        t = operation.train
-        train = b.add(trailing_train.KIND, "train", {
-            "mass": t.mass, "coefficient_a": t.coefficient_a, "coefficient_b": t.coefficient_b,
-            "coefficient_c": t.coefficient_c, "grade": operation.grade, "creep_speed": CREEP_SPEED,
-            "coupler_stiffness": t.coupler_stiffness, "coupler_damping": t.coupler_damping,
-        })
-    resistance = b.add(running_resistance.KIND, "locomotive resistance", {
-        "mass": vehicle["body.mass"], "coefficient_a": vehicle["running_resistance.a"],
-        "coefficient_b": vehicle["running_resistance.b"], "coefficient_c": vehicle["running_resistance.c"],
-        "grade": operation.grade, "creep_speed": CREEP_SPEED,
-    })
+    route = _route_parts(operation.route, vehicle, operation) if operation.route is not None else None
+    train = _add_train(b, vehicle, operation, route)
+    davis = operation.light_engine_resistance or (
+        vehicle["running_resistance.a"], vehicle["running_resistance.b"], vehicle["running_resistance.c"])
+    resistance_parameters = {
+        "mass": vehicle["body.mass"], "coefficient_a": davis[0], "coefficient_b": davis[1],
+        "coefficient_c": davis[2], "grade": operation.grade, "creep_speed": CREEP_SPEED,
+    }
+    resistance_data = None
+    if route is not None:
+        length = locomotive_length(vehicle)
+        resistance_parameters |= {
+            "route": 1.0, "route_start": route.start, "length": length,
+            "packed_size": route.packed.size, "curve_resistance": float(operation.curve_resistance),
+            "elevation_reference": route.mean_elevation(route.start, length),
+        }
+        resistance_data = route.blob
+    resistance = b.add(running_resistance.KIND, "locomotive resistance", resistance_parameters,
+                       data=resistance_data)
     motor_instances = []
     for k in range(motors):
         parameters = {key: vehicle.per_instance(f"motor.{key}")[k] for key in (
@@ -282,7 +365,10 @@ def build_longitudinal(vehicle: Vehicle, operation: Operation) -> SystemBuilder:
         slip_protection=operation.slip_protection,
     ))
     flows = {name: b.add(energy.FLOW_KIND, name, entries={"energy": [(name, "J", long)]})
-             for name, long in ENERGY_FLOWS.items()}
+             for name, long in ENERGY_FLOWS.items() if _needs_flow(name, operation)}
+    for name, long in ENERGY_FLOWS.items():  # a term this run cannot have: zero, without a state
+        if name not in flows:
+            b.add(energy.STORE_KIND, name, entries={"energy": [(name, "J", long)]})
     stores = {name: b.add(energy.STORE_KIND, name, entries={"energy": [(name, "J", long)]})
               for name, long in ENERGY_STORES.items()}
 
@@ -327,6 +413,8 @@ def build_longitudinal(vehicle: Vehicle, operation: Operation) -> SystemBuilder:
     b.connect(resistance, "force", (body, "external_force"))
     b.connect(resistance, "work", (flows["running_resistance_work"], "power"))
     b.connect(resistance, "potential_energy", (stores["potential_energy"], "energy"))
+    if "curve_resistance_work" in flows:
+        b.connect(resistance, "curve_work", (flows["curve_resistance_work"], "power"))
     if train is not None:
         b.connect(load_transfer, "coupler_force", (train, "coupler_force"))
         b.connect(train, "locomotive_speed", (body, "speed"))
@@ -337,7 +425,204 @@ def build_longitudinal(vehicle: Vehicle, operation: Operation) -> SystemBuilder:
         b.connect(train, "kinetic_energy", (stores["kinetic_energy"], "energy"))
         b.connect(train, "potential_energy", (stores["potential_energy"], "energy"))
         b.connect(train, "elastic_energy", (stores["stored_energy"], "energy"))
+        if train.kind is train_consist.KIND and "curve_resistance_work" in flows:
+            b.connect(train, "curve_work", (flows["curve_resistance_work"], "power"))
+    if operation.brakes is not None:
+        _add_brakes(b, vehicle, operation, train, by_wheelset, body, flows)
+    if operation.driver is not None or operation.brake_entries:
+        _add_driver(b, vehicle, operation, body)
+    if route is not None:
+        status = b.add(route_status.KIND, "route", {
+            "route_start": route.start, "locomotive_length": locomotive_length(vehicle),
+            "packed_size": route.packed.size,
+        }, data=route_status.route_data(route.route.limit_starts, route.route.limits, route.packed))
+        b.connect(status, "distance", (body, "distance"))
+    if operation.supply is not None:
+        _add_supply(b, operation, circuit, body)
     return b
+
+
+def _needs_flow(name: str, operation: Operation) -> bool:
+    """The brake loss with a brake, the curve resistance's work on a route; every other always
+    (a run without them carries them as zero, so every run has every term of the balance)."""
+    if name == "brake_loss":
+        return operation.brakes is not None
+    if name == "curve_resistance_work":
+        return operation.route is not None
+    return True
+
+
+def locomotive_length(vehicle: Vehicle) -> float:
+    """[m] length over buffers (body.length), or a default for a description without it."""
+    return float(vehicle.get("body.length", DEFAULT_LOCOMOTIVE_LENGTH))
+
+
+@dataclass(frozen=True)
+class RouteParts:
+    """A route packed for the compiled kinds: the packed track, its elevation integrals and the
+    data blob (scratch space, packed track, integrals) of the kinds that look it up."""
+
+    route: Route
+    packed: np.ndarray
+    integrals: np.ndarray
+
+    @property
+    def start(self) -> float:
+        return self.route.start
+
+    @property
+    def blob(self) -> np.ndarray:
+        return np.concatenate([np.zeros(WORKSPACE), self.packed, self.integrals])
+
+    def mean_elevation(self, front: float, length: float) -> float:
+        """[m] mean elevation of a body of that length with its front at chainage front [m]."""
+        return float(body_on_route(self.packed, self.integrals, front, length, np.zeros(WORKSPACE))[2])
+
+
+def _route_parts(route: Route, vehicle: Vehicle, operation: Operation) -> RouteParts:
+    packed = route.packed()
+    return RouteParts(route, packed, elevation_integrals(packed))
+
+
+def _uses_consist(operation: Operation) -> bool:
+    """The train needs groups, a route or a brake: the ``train_consist`` kind."""
+    t = operation.train
+    return t.groups > 1 or operation.route is not None or operation.brakes is not None
+
+
+def _add_train(b: SystemBuilder, vehicle: Vehicle, operation: Operation, route: RouteParts | None):
+    if operation.train is None or not operation.train.mass > 0.0:
+        return None
+    t = operation.train
+    if not _uses_consist(operation):
+        return b.add(trailing_train.KIND, "train", {
+            "mass": t.mass, "coefficient_a": t.coefficient_a, "coefficient_b": t.coefficient_b,
+            "coefficient_c": t.coefficient_c, "grade": operation.grade, "creep_speed": CREEP_SPEED,
+            "coupler_stiffness": t.coupler_stiffness, "coupler_damping": t.coupler_damping,
+        })
+    loco = locomotive_length(vehicle)
+    parameters = {
+        "groups": t.groups, "mass": t.mass, "length": t.length, "locomotive_length": loco,
+        "coefficient_a": t.coefficient_a, "coefficient_b": t.coefficient_b,
+        "coefficient_c": t.coefficient_c, "grade": operation.grade, "creep_speed": CREEP_SPEED,
+        "coupler_stiffness": t.coupler_stiffness, "coupler_damping": t.coupler_damping,
+    }
+    data = None
+    if route is not None:
+        group = t.length / t.groups
+        reference = np.mean([route.mean_elevation(route.start - loco - k * group, group)
+                             for k in range(t.groups)])
+        parameters |= {"route": 1.0, "route_start": route.start, "packed_size": route.packed.size,
+                       "curve_resistance": float(operation.curve_resistance),
+                       "elevation_reference": float(reference)}
+        data = route.blob
+    return b.add(train_consist.KIND, "train", parameters, sizes={"groups": t.groups}, data=data)
+
+
+def _add_brakes(b, vehicle, operation, train, by_wheelset, body, flows) -> None:
+    """The locomotive's brake on each wheelset and the train's on each of its groups."""
+    brakes = operation.brakes
+    if brakes.locomotive:
+        if not vehicle.has("brake"):
+            raise VehicleError(f"vehicle '{vehicle.name}' has no [brake] section: its own brake "
+                               "cannot be used (set brake.locomotive = false in the scenario)")
+        pressure = vehicle["brake.maximum_cylinder_pressure"]
+        unit = BrakeUnit(0.0, brakes.service_speed, brakes.emergency_speed, pressure,
+                         application_time_constant(vehicle["brake.application_time"]),
+                         release_time_constant(vehicle["brake.release_time"], pressure))
+        material = vehicle["brake.material"]
+        radii = vehicle.per_instance("wheelset.radius")
+        for w, wheelset in sorted(by_wheelset.items()):
+            blocks = vehicle["brake.blocks_per_wheelset"]
+            brake = b.add(wheelset_brake.KIND, f"brake {w}", {
+                "maximum_pressure": pressure,
+                "maximum_normal_force": blocks * vehicle["brake.block_force"], "blocks": blocks,
+                "material": MATERIALS[material], "pad_friction": vehicle["brake.pad_friction"],
+                "radius_ratio": 1.0 if material == "cast-iron" else vehicle["brake.friction_radius_ratio"],
+                "wheel_radius": radii[w - 1], "creep_speed": brakes.creep_speed,
+                "slide_protection": float(brakes.slide_protection),
+                "slide_on": vehicle["brake.slide_on"], "slide_off": vehicle["brake.slide_off"],
+                "minimum_speed": 1.0, "vent_time_constant": vehicle["brake.vent_time_constant"],
+            }, coords={"wheelset": w}, extra=unit)
+            b.connect(brake, "wheelset_angular_speed", (wheelset, "wheelset_angular_speed"))
+            b.connect(brake, "vehicle_speed", (body, "speed"))
+            b.connect(brake, "brake_loss", (flows["brake_loss"], "power"))
+            b.connect(wheelset, "brake_torque", (brake, "brake_torque"))
+    if brakes.train is not None and train is not None:
+        t, setup = operation.train, brakes.train
+        loco = locomotive_length(vehicle)
+        group = t.length / t.groups
+        pressure = brakes.maximum_pressure
+        units = tuple(BrakeUnit(loco + (k + 0.5) * group, brakes.service_speed, brakes.emergency_speed,
+                                pressure, application_time_constant(setup.application_time),
+                                release_time_constant(setup.release_time, pressure))
+                      for k in range(t.groups))
+        data = np.tile([0.0, units[0].application_constant], t.groups)
+        brake = b.add(train_brake.KIND, "train brake", {
+            "groups": t.groups, "maximum_pressure": pressure,
+            "maximum_normal_force": setup.normal_force, "blocks": setup.blocks,
+            "material": MATERIALS[setup.material], "pad_friction": setup.pad_friction,
+            "radius_ratio": setup.radius_ratio, "creep_speed": brakes.creep_speed,
+        }, sizes={"groups": t.groups}, data=data, extra=train_brake.TrainBrakeData(units))
+        b.connect(brake, "speed", *[(train, "group_speed", k) for k in range(t.groups)])
+        b.connect(brake, "brake_loss", (flows["brake_loss"], "power"))
+        b.connect(train, "brake_force", *[(brake, "brake_force", k) for k in range(t.groups)])
+
+
+def _add_driver(b, vehicle, operation, body) -> None:
+    loco = locomotive_length(vehicle)
+    train_length = operation.train.length if operation.train is not None else 0.0
+    settings = operation.driver
+    route_driver = None
+    if settings is not None:
+        route_driver = Driver(operation.route, loco + train_length, settings)
+    hands = b.add(driver.KIND, "driver", {
+        "route_start": operation.route.start if operation.route is not None else 0.0,
+        "train_length": loco + train_length, "locomotive_length": loco,
+        "planned_deceleration": settings.planned_deceleration if settings else 1.0,
+        "response_time": settings.response_time if settings else 0.0,
+    }, extra=driver.DriverSetup("locomotive", route_driver, tuple(operation.brake_entries)))
+    b.connect(hands, "speed", (body, "speed"))
+    b.connect(hands, "distance", (body, "distance"))
+
+
+def _add_supply(b, operation, circuit, body) -> None:
+    supply = operation.supply
+    line = b.add(line_supply.KIND, "line supply", {
+        "voltage": supply.voltage, "internal_resistance": supply.internal_resistance,
+        "resistance_per_metre": supply.resistance_per_metre, "substations": len(supply.substations),
+        "route_start": operation.route.start if operation.route is not None else 0.0,
+        "pantograph_offset": supply.pantograph_offset,
+    }, data=np.asarray(supply.substations, float))
+    flows = {name: b.add(energy.FLOW_KIND, name, entries={"energy": [(name, "J", long)]})
+             for name, long in SUPPLY_FLOWS.items()}
+    circuit.parameters["voltage_from_signal"] = 1.0
+    b.connect(line, "line_current", (circuit, "line_current"))
+    b.connect(line, "distance", (body, "distance"))
+    b.connect(line, "substation_power", (flows["substation_energy"], "power"))
+    b.connect(line, "supply_loss", (flows["supply_loss"], "power"))
+    b.connect(circuit, "pantograph_voltage", (line, "pantograph_voltage"))
+
+
+def initial_state(system, speed: float, y) -> None:
+    """Set y to the train rolling at speed [m/s]: the locomotive, every group of the train and
+    every wheelset at that speed (rolling without creep), currents and pressures zero."""
+    if speed == 0.0:
+        return
+    for instance in system.instances:
+        kind = instance.kind
+        if kind is longitudinal_body.KIND:
+            y[instance.state_offset + 1] = speed
+        elif kind is trailing_train.KIND:
+            y[instance.state_offset + 1] = speed
+        elif kind is train_consist.KIND:
+            n = instance.count("groups")
+            y[instance.state_offset + n:instance.state_offset + 2 * n] = speed
+        elif kind in (rigid_drive.KIND, wheelset_rotation.KIND):
+            y[instance.state_offset] = speed / instance.parameters["wheel_radius"]
+        elif kind is flexible_drive.KIND:
+            modes = instance.count("modes")
+            y[instance.state_offset + modes] = speed / instance.parameters["wheel_radius"]
 
 
 _REDUCED_CACHE: dict = {}
