@@ -102,13 +102,15 @@ def integrate(
     progress=None,
     describe_state=None,
     sink=None,
-    chunk_rows=CHUNK_ROWS,
+    chunk_rows=None,
 ):
     """Integrate from t = 0 to duration [s]; a solver failure ends the run early (``complete``).
 
     sink: an object with ``write(times, samples)`` receiving the samples in chunks of
-    ``chunk_rows`` rows as the run goes; without one, the result holds them all.
+    ``chunk_rows`` rows (default ``CHUNK_ROWS``, read at the call) as the run goes; without one,
+    the result holds them all.
     """
+    chunk_rows = CHUNK_ROWS if chunk_rows is None else chunk_rows
     started = _time.perf_counter()
     count = output_count(duration, output_interval)
     times = np.arange(count) * output_interval
@@ -125,6 +127,7 @@ def integrate(
     t = 0.0
     hybrid.at_time(0.0, y)
     samples.add(sample, np.zeros(1, dtype=np.int64), y[None, :], userdata)
+    samples.flush()  # a sink has a readable file from the start
     next_index = 1
     segments = 0
     evaluations = 0

@@ -84,3 +84,56 @@ def test_failure_keeps_the_samples_and_names_the_state():
     assert "state 0 [1]" in result.message and "t = 0.5" in result.message
     assert result.times[-1] <= 0.5 + 1e-12
     np.testing.assert_allclose(result.samples[:, 0], 1.0 + result.times, rtol=1e-8)
+
+
+# --- a sink: the samples in chunks as the run goes; bounded segments; an early end ---------------
+
+from locodyn.solver import segments  # noqa: E402
+
+
+class Collect:
+    """A sink keeping every chunk it gets."""
+
+    def __init__(self):
+        self.chunks = []
+
+    def write(self, times, samples):
+        self.chunks.append((times.copy(), samples.copy()))
+
+
+def run_with(sink=None, chunk_rows=None, duration=2.0, hybrid=None):
+    u = (np.array([1.0, 1.0]),)
+    hybrid = hybrid or Hybrid(u)
+    return integrate(decay, half, (-1,), sample, u, np.array([1.0]), hybrid, duration, 0.1, 1, 1e-10,
+                     np.array([1e-12]), sink=sink, chunk_rows=chunk_rows)
+
+
+def test_a_sink_gets_the_same_samples_in_chunks():
+    """Chunks of 7 rows after the first sample (flushed at once, so a file exists from the start):
+    21 samples come as 1 + 7 + 7 + 6, identical to the samples held in memory."""
+    whole = run_with()
+    sink = Collect()
+    streamed = run_with(sink, chunk_rows=7)
+    assert [len(t) for t, _ in sink.chunks] == [1, 7, 7, 6]
+    np.testing.assert_array_equal(np.concatenate([t for t, _ in sink.chunks]), whole.times)
+    np.testing.assert_array_equal(np.concatenate([s for _, s in sink.chunks]), whole.samples)
+    assert streamed.rows == 21 and streamed.times.size == 0 and streamed.end_time == pytest.approx(2.0)
+
+
+def test_a_long_stretch_is_solved_in_parts(monkeypatch):
+    """At most 3 output times per solve: more segments, the same solution to the tolerance."""
+    whole = run_with()
+    monkeypatch.setattr(segments, "MAX_SEGMENT_ROWS", 3)
+    parts = run_with()
+    assert parts.statistics["segments"] > whole.statistics["segments"]
+    np.testing.assert_allclose(parts.samples, whole.samples, rtol=1e-8)
+
+
+def test_a_hybrid_that_is_done_ends_the_run_early():
+    class Done(Hybrid):
+        def done(self, t, y):
+            return t >= 1.0
+
+    u = (np.array([1.0, 1.0]),)
+    result = run_with(hybrid=Done(u), duration=5.0)
+    assert result.complete and result.end_time == pytest.approx(1.0)

@@ -75,3 +75,53 @@ def test_a_trip_opens_the_breaker_for_good():
     assert "overcurrent relay tripped at 612 A" in controller.log[-1][1]
     controller.at_time(1.0, largest_current=0.0)
     assert controller.position == 0
+
+
+# --- a driver's plan: power and shut-off on command, stepping back for a high current ------------
+
+from locodyn.traction.controller import DriverPlan  # noqa: E402
+
+
+def test_a_driver_plan_waits_for_the_command_then_notches_up():
+    controller = Controller(DriverPlan(current_limit=480.0, final_position=3), DELAYS)
+    assert controller.next_time(0.0) == math.inf and controller.position == 0
+    controller.command_power(2.0)
+    assert controller.next_time(2.0) == pytest.approx(2.5)  # the first-step delay
+    for t in (2.5, 2.76, 3.02):
+        controller.at_time(t, largest_current=0.0)
+    assert controller.position == 3
+
+
+def test_shut_off_returns_to_zero_one_contactor_step_per_down_delay():
+    controller = Controller(DriverPlan(current_limit=480.0, final_position=2, field_weakening=1), DELAYS)
+    controller.command_power(0.0)
+    for t in (0.5, 0.76, 1.02):
+        controller.at_time(t, largest_current=0.0)
+    assert (controller.position, controller.weakening) == (2, 1)
+    controller.command_off(2.0)
+    assert (controller.position, controller.weakening) == (2, 0)  # field weakening first, at once
+    assert controller.next_time(2.0) == pytest.approx(2.05)
+    controller.at_time(2.05, largest_current=0.0)
+    controller.at_time(2.10, largest_current=0.0)
+    assert controller.position == 0 and controller.next_time(2.1) == math.inf
+
+
+def test_a_table_program_shut_off_for_braking_stays_off():
+    plan = TablePlan(positions=((0.0, 5), (10.0, 10)))
+    controller = Controller(plan, DELAYS)
+    controller.command_off(1.0)
+    for k in range(1, 5):
+        controller.at_time(1.0 + 0.05 * k, largest_current=0.0)
+    assert controller.position == 0
+    assert controller.next_time(2.0) == math.inf  # the table's entry at 10 s no longer acts
+
+
+def test_a_high_current_steps_back_and_notching_waits():
+    controller = Controller(DriverPlan(current_limit=480.0, final_position=1, field_weakening=2), DELAYS)
+    controller.command_power(0.0)
+    for t in (0.5, 0.76, 1.02):
+        controller.at_time(t, largest_current=0.0)
+    assert controller.step_back_armed and controller.weakening == 2
+    controller.current_too_high(5.0)
+    assert controller.weakening == 1
+    assert controller.next_time(5.0) == pytest.approx(25.0)  # BACK_OFF_TIME

@@ -1,0 +1,107 @@
+"""Results streamed to netCDF as a run goes (simulation.run_to_netcdf, results.StreamingWriter).
+
+DESIGN §8: a failed or interrupted run never leaves a half-written file under the requested name;
+§3: a solver failure keeps the results up to that time, marked incomplete. The streamed file must
+hold what :func:`locodyn.run` returns (the same samples, bit for bit: the same integration), be
+marked incomplete while it is written, and keep everything up to a failure.
+"""
+
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+from numba import njit
+
+import locodyn
+from locodyn.components.base import Kind, Parameter, State, Stage, kind_columns
+from locodyn.solver import segments
+
+SHORT = {"duration": 3.0, "output_interval": 0.01, "train": {"mass": 400000.0},
+         "program": {"mode": "automatic", "current_limit": 480.0, "final_position": 5,
+                     "start_time": 0.2}}
+
+
+@pytest.fixture(scope="module")
+def in_memory():
+    return locodyn.run(SHORT)
+
+
+def test_the_streamed_file_holds_what_run_returns(tmp_path, in_memory, monkeypatch):
+    """Chunks of 64 rows (after the first sample, written at once): 301 samples in six chunks,
+    every variable identical."""
+    monkeypatch.setattr(segments, "CHUNK_ROWS", 64)
+    path = locodyn.run_to_netcdf(SHORT, tmp_path / "run.nc")
+    with xr.open_dataset(path, engine="h5netcdf") as ds:
+        assert ds.sizes["time"] == in_memory.sizes["time"] == 301
+        assert set(ds.data_vars) == set(in_memory.data_vars)
+        for name in in_memory.data_vars:
+            np.testing.assert_array_equal(ds[name].values, in_memory[name].values, err_msg=name)
+            assert ds[name].attrs == in_memory[name].attrs, name
+        for key in ("complete", "message", "events", "safe_envelope", "scenario", "simulated_time"):
+            assert ds.attrs[key] == in_memory.attrs[key], key
+        assert ds.attrs["complete"] == 1
+    assert not list(tmp_path.glob("*.part"))
+
+
+def test_the_file_says_incomplete_while_it_is_written(tmp_path, monkeypatch):
+    """The progress callback looks at the temporary file between segments: once a chunk is on
+    disk it is a readable file with complete = 0, and nothing is under the requested name yet."""
+    monkeypatch.setattr(segments, "CHUNK_ROWS", 50)
+    target = tmp_path / "run.nc"
+    seen = []
+
+    def look(t):
+        parts = list(tmp_path.glob(".run.nc.*.part"))
+        if parts and t > 1.0 and not seen:
+            with xr.open_dataset(parts[0], engine="h5netcdf") as partial:
+                seen.append((int(partial.attrs["complete"]), partial.sizes["time"], target.exists()))
+
+    locodyn.run_to_netcdf(SHORT, target, progress=look)
+    assert seen and seen[0][0] == 0 and seen[0][1] >= 50 and seen[0][2] is False
+    with xr.open_dataset(target, engine="h5netcdf") as ds:
+        assert ds.attrs["complete"] == 1
+
+
+PARAMETERS = (Parameter("failure_time", "s", "time from which the rate is not a number"),)
+STATES = (State("level", "1", 1.0, "a quantity that fails"),)
+P, L, _ = kind_columns(PARAMETERS, ())
+
+
+@njit(cache=True)
+def failing(t, y, dydt, s, p, l, x, d):
+    for i in range(p.shape[0]):
+        dydt[x[i]] = 1.0 if t < p[i, P.failure_time] else math.nan
+
+
+FAILING = Kind(name="failing_quantity", description="fails at a time", parameters=PARAMETERS,
+               states=STATES, stages=(Stage("rate", failing),))
+
+
+def add_failure(builder):
+    builder.add(FAILING, "failure", {"failure_time": 1.5})
+
+
+def test_a_run_failing_part_way_leaves_everything_up_to_the_failure(tmp_path, monkeypatch):
+    monkeypatch.setattr(segments, "CHUNK_ROWS", 40)
+    path = locodyn.run_to_netcdf(SHORT, tmp_path / "run.nc", extend=add_failure)
+    with xr.open_dataset(path, engine="h5netcdf") as ds:
+        assert ds.attrs["complete"] == 0
+        assert ds.attrs["message"].startswith("solver stopped at t = 1.5")
+        assert 1.3 < float(ds.time[-1]) <= 1.5
+        assert np.all(np.diff(ds.time.values) > 0)
+    assert not list(tmp_path.glob("*.part"))
+
+
+def test_an_error_during_the_run_keeps_the_file_marked_incomplete(tmp_path, monkeypatch):
+    monkeypatch.setattr(segments, "CHUNK_ROWS", 40)
+
+    def crash(t):
+        if t > 1.0:
+            raise RuntimeError("disk gone")
+
+    with pytest.raises(RuntimeError, match="disk gone"):
+        locodyn.run_to_netcdf(SHORT, tmp_path / "run.nc", progress=crash)
+    with xr.open_dataset(tmp_path / "run.nc", engine="h5netcdf") as ds:
+        assert ds.attrs["complete"] == 0 and "disk gone" in ds.attrs["message"]
+        assert ds.sizes["time"] >= 40
