@@ -136,7 +136,7 @@ def write_netcdf(dataset: xr.Dataset, path: str | Path) -> Path:
                                          dir=path.parent)
     os.close(handle)
     try:
-        dataset.to_netcdf(temporary, engine="h5netcdf", invalid_netcdf=False)
+        dataset.to_netcdf(temporary, engine="netcdf4", format="NETCDF4")  # 4-5x faster than h5netcdf at writing
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(temporary, 0o666 & ~umask)  # as an ordinary new file, not mkstemp's 0600
@@ -173,7 +173,7 @@ class StreamingWriter:
 
     def write(self, times, samples) -> None:
         """Append rows: times [s] and their samples (time, column)."""
-        import h5netcdf
+        import netCDF4
 
         try:
             if self.rows == 0:
@@ -182,15 +182,15 @@ class StreamingWriter:
                     ds[name] = variable
                 encoding = {name: {"chunksizes": (TIME_CHUNK,) + ds[name].shape[1:]}
                             for name in ds.variables if ds[name].dims[:1] == ("time",)}
-                ds.to_netcdf(self.temporary, engine="h5netcdf", invalid_netcdf=False,
+                ds.to_netcdf(self.temporary, engine="netcdf4", format="NETCDF4",
                              unlimited_dims=["time"], encoding=encoding)
             else:
-                with h5netcdf.File(self.temporary, "a") as f:
-                    first = self.rows
-                    f.resize_dimension("time", first + len(times))
-                    f.variables["time"][first:] = times
+                with netCDF4.Dataset(self.temporary, "a") as f:
+                    f.set_auto_mask(False)
+                    first, last = self.rows, self.rows + len(times)
+                    f.variables["time"][first:last] = times
                     for output in self.outputs:
-                        f.variables[output.variable][first:, ...] = _variable_values(
+                        f.variables[output.variable][first:last, ...] = _variable_values(
                             output, self.coords, samples)
         except BaseException:
             self.temporary.unlink(missing_ok=True)
@@ -203,15 +203,15 @@ class StreamingWriter:
 
     def finish(self, attrs: dict, keep: bool = True) -> Path | None:
         """Write the final attributes and rename the file into place (keep=False: remove it)."""
-        import h5netcdf
+        import netCDF4
 
         if not keep or self.rows == 0 or not self.temporary.exists():
             self.temporary.unlink(missing_ok=True)
             return None
         try:
-            with h5netcdf.File(self.temporary, "a") as f:
+            with netCDF4.Dataset(self.temporary, "a") as f:
                 for key, value in attrs.items():
-                    f.attrs[key] = value
+                    f.setncattr(key, int(value) if isinstance(value, bool) else value)
             umask = os.umask(0)
             os.umask(umask)
             os.chmod(self.temporary, 0o666 & ~umask)

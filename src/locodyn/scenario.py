@@ -29,7 +29,10 @@ from .operation.route import Route, RouteDescription, RouteError, load_route
 from .tomlfile import read_toml
 from .traction.controller import AutomaticPlan, DriverPlan, TablePlan
 from .validation import error_lines, suggestion
-from .vehicle.description import Vehicle, VehicleError, load_vehicle
+from .track.errors import TrackError
+from .track.schema import TrackDescription
+from .vehicle.description import Vehicle, VehicleError, load_vehicle, resolve_vehicle
+from .vehicle.multibody_description import MultibodyVehicle, is_multibody, load_multibody
 from .components.train_consist import MAX_GROUPS
 from .vehicle.trains import TRAIN_TYPES
 
@@ -91,8 +94,11 @@ class RunningResistance(_Section):
     """Davis running resistance per unit weight, R = m g (a + b v + c v²), v in m/s."""
 
     a: NonNegative = 0.002
+    """Constant term [1] (N per N of weight)."""
     b: NonNegative = 0.0
+    """Term linear in speed [s/m]."""
     c: NonNegative = 5.2e-6
+    """Term quadratic in speed [s²/m²]."""
 
 
 class TrainBrake(_Section):
@@ -149,15 +155,21 @@ class Train(_Section):
 
 class Rail(_Section):
     condition: Literal["dry", "wet"] | None = None
+    """Rail condition: Polach 2005's parameter set (μ0, k_A, k_S, A, B) for dry or wet rail."""
     creep_law: Literal[CREEP_LAWS] = "polach-2005"
     """Creep-force law by name (locodyn.contact.CREEP_LAWS)."""
     creep_options: dict = {}
     """Options of the law, e.g. grid = [nx, ny] and bound = "elliptic" for FASTSIM."""
     static_friction: Annotated[float, Field(gt=0.0, le=1.5)] | None = None
+    """Friction coefficient μ0 [1] (Polach 2005: at zero slip velocity); default the condition's."""
     k_a: Annotated[float, Field(gt=0.0, le=1.0)] | None = None
+    """Polach 2005 reduction factor in the area of adhesion k_A [1]; default the condition's."""
     k_s: Annotated[float, Field(gt=0.0, le=1.0)] | None = None
+    """Polach 2005 reduction factor in the area of slip k_S [1]; default the condition's."""
     ratio_a: Annotated[float, Field(gt=0.0, le=1.0)] | None = None
+    """Polach 2005 ratio A [1] of the friction at infinite slip velocity to μ0."""
     coefficient_b: NonNegative | None = None
+    """Polach 2005 exponential friction decrease rate B [s/m]."""
 
     @model_validator(mode="after")
     def _complete(self):
@@ -240,6 +252,7 @@ class _Braking(_Section):
 
 class TableProgram(_Braking):
     mode: Literal["table"]
+    """A timetable of controller positions and field-weakening steps."""
     positions: Annotated[list[PositionEntry], Field(min_length=1)]
     """[[t, position], ...]: controller position held from time t [s] (0 = off)."""
     field_weakening: list[WeakeningEntry] = []
@@ -286,6 +299,7 @@ class TableProgram(_Braking):
 
 class AutomaticProgram(_Braking):
     mode: Literal["automatic"]
+    """Automatic notching under a current limit, as a driver notches by the ammeter."""
     current_limit: Annotated[float, Field(gt=0.0, le=2000.0)]
     """[A] advance one position whenever the motor current is below this limit."""
     final_position: Annotated[int, Field(ge=1, le=MAX_POSITION)] | None = None
@@ -406,6 +420,7 @@ class DrivetrainOptions(_Section):
     max_frequency: Annotated[float, Field(gt=0.0, le=5000.0)] = 200.0
     """[Hz] elastic modes kept in the reduced model (static correction for the rest)."""
     static_correction: bool = True
+    """Static correction for the modes above max_frequency (their static flexibility kept)."""
     backlash: bool = False
     """Gear-mesh backlash as a dead zone (needs a mesh with backlash > 0 in the description)."""
     mesh_stiffness_variation: bool = False
@@ -415,13 +430,27 @@ class DrivetrainOptions(_Section):
     resolves every tooth pass, and output_interval must too."""
 
 
+class Start(_Section):
+    """How a multibody run starts."""
+
+    speed: Annotated[float, Field(ge=0.0, le=150.0)] = 0.0
+    """Speed at t = 0 [m/s]; the vehicle starts in its equilibrium at that speed."""
+    hold_speed: bool = False
+    """Keep the speed constant (a test run at a set speed): the force that takes is reported."""
+    position: Annotated[float, Field(ge=0.0)] | None = None
+    """Arc length of the carbody's centre on the track at t = 0 [m]; default the vehicle's front
+    half length plus 5 m past the track's start."""
+
+
 class Scenario(_Section):
     duration: Annotated[float, Field(gt=0.0, le=86400.0)]
     """Simulated time [s]."""
     output_interval: Annotated[float, Field(gt=0.0)] = 0.01
     """Sampling interval of the results [s]."""
-    model: Literal["longitudinal"] = "longitudinal"
-    """The vehicle model: the locomotive as one mass along the track with its wheelsets' rotation."""
+    model: Literal["longitudinal", "multibody"] = "longitudinal"
+    """The vehicle model: "longitudinal", the locomotive as one mass along a straight track with its
+    wheelsets' rotation; "multibody", the 3-D vehicle (bodies, suspension, profile contact) on the
+    [track] (a multibody vehicle description, e.g. "eu07-3d")."""
     vehicle: str = "eu07"
     """A built-in vehicle description or a path to one (relative to the scenario file)."""
     overrides: dict[str, Any] = {}
@@ -432,10 +461,18 @@ class Scenario(_Section):
     line: Line = Line()
     train: Train = Train()
     rail: Rail = Rail(condition="dry")
-    program: Annotated[TableProgram | AutomaticProgram | DriverProgram, Field(discriminator="mode")]
+    program: Annotated[TableProgram | AutomaticProgram | DriverProgram, Field(discriminator="mode")] | None = None
+    """The travel program (a vehicle with traction needs one)."""
+    track: TrackDescription | None = None
+    """The track of a multibody run: alignment and irregularities (locodyn.track)."""
+    start: Start = Start()
+    """Initial speed and position of a multibody run."""
+    output_variables: list[str] = []
+    """Result variables to keep (default: all); unknown names are refused."""
     protection: Protection = Protection()
     solver: Solver = Solver()
     description: str = ""
+    """What the scenario shows, in a sentence (kept in the results' attributes)."""
     initial_speed: Annotated[float, Field(ge=0.0, le=100.0)] = 0.0
     """[m/s] speed of locomotive and train at the start (rolling, controller off)."""
     route: RouteDescription | None = None
@@ -444,7 +481,7 @@ class Scenario(_Section):
     curve_resistance: bool = True
     """Röckl's curve resistance on a route's curves."""
 
-    _vehicle: Vehicle | None = PrivateAttr(default=None)
+    _vehicle: Vehicle | MultibodyVehicle | None = PrivateAttr(default=None)
     _folder: str | None = PrivateAttr(default=None)
     _route: Route | None = PrivateAttr(default=None)
 
@@ -467,15 +504,38 @@ class Scenario(_Section):
     def _vehicle_fits(self, info: ValidationInfo):
         folder = (info.context or {}).get("folder")
         try:
-            vehicle = load_vehicle(self.vehicle, overrides=dict(self.overrides), relative_to=folder)
+            path = resolve_vehicle(self.vehicle, folder)
+            data = read_toml(path, f"vehicle {self.vehicle!r}", VehicleError)
+            multibody = is_multibody(data)
+            if multibody != (self.model == "multibody"):
+                raise VehicleError(
+                    f"a {'multibody' if multibody else 'longitudinal'} vehicle description; "
+                    f"model = {self.model!r} needs a {self.model} one"
+                    + (" (e.g. 'eu07-3d', 'manchester-1')" if self.model == "multibody" else " (e.g. 'eu07')"))
+            vehicle = (load_multibody(path, dict(self.overrides), folder, data) if multibody
+                       else load_vehicle(self.vehicle, overrides=dict(self.overrides), relative_to=folder))
         except VehicleError as exc:
             key = "'overrides'" if self.overrides and "override" in str(exc) else f"'vehicle' = {self.vehicle!r}"
             raise ValueError(f"{key}: {exc}") from None
-        problems = self.program.problems(vehicle)
-        if problems:
-            raise ValueError("\n  ".join(problems))
-        if self.drivetrain == "flexible":
-            self._check_drive_trains(vehicle, folder)
+        traction = vehicle.traction if isinstance(vehicle, MultibodyVehicle) else vehicle
+        if traction is not None:
+            if self.program is None:
+                raise ValueError(f"'program': vehicle {vehicle.name!r} has traction; give a travel "
+                                 f"program ([program] with mode = \"table\" or \"automatic\")")
+            problems = self.program.problems(traction)
+            if problems:
+                raise ValueError("\n  ".join(problems))
+            if self.drivetrain == "flexible":
+                self._check_drive_trains(traction, folder)
+        elif self.program is not None:
+            raise ValueError(f"'program': vehicle {vehicle.name!r} has no traction to program")
+        if self.model == "multibody":
+            self._check_multibody(vehicle)
+        else:
+            for key, unset in (("track", None), ("start", Start())):
+                if getattr(self, key) != unset:
+                    raise ValueError(f"'{key}': only for model = \"multibody\" (the longitudinal "
+                                     f"model runs on straight track at train.grade)")
         self._vehicle = vehicle
         self._folder = None if folder is None else str(folder)
         self._check_operation(vehicle, folder)
@@ -483,15 +543,37 @@ class Scenario(_Section):
 
     def braking(self) -> bool:
         """Whether the run uses the brake (a brake entry, an emergency application, a driver)."""
+        if self.program is None:
+            return False
         return bool(self.program.brake_entries()) or isinstance(self.program, DriverProgram)
 
     def _check_operation(self, vehicle: Vehicle, folder) -> None:
-        """The route loads and fits; a driver has a route; a brake the vehicle can apply."""
+        """The route loads and fits; a driver has a route; a brake the vehicle can apply. Routes,
+        brakes, a driver, a line supply and an initial speed are the longitudinal model's."""
+        if self.model == "multibody":
+            used = [key for key, on in (
+                ("route", self.route is not None), ("initial_speed", self.initial_speed > 0.0),
+                ("line.supply", self.line.supply is not None),
+                ("program.mode", isinstance(self.program, DriverProgram)),
+                ("program.brake", self.braking()), ("train.type", self.train.type != "mixed"),
+                ("train.groups", self.train.groups != 1)) if on]
+            if used:
+                raise ValueError(f"'{used[0]}': only for model = \"longitudinal\" (a multibody run "
+                                 f"starts at start.speed on its [track], without brake or driver)")
+            return
         if self.route is not None:
             try:
                 self._route = load_route(self.route, folder)
             except RouteError as exc:
                 raise ValueError(str(exc)) from None
+        supply = self.line.supply
+        if supply is not None and self._route is not None:
+            first, last = self._route.alignment.start, self._route.end
+            for k, chainage in enumerate(supply.substations):
+                if not first <= chainage <= last:
+                    raise ValueError(f"'line.supply.substations[{k}]' = {chainage:g} m: beyond the route "
+                                     f"'{self._route.label}'; a substation must stand on it, between "
+                                     f"{first:g} m and {last:g} m")
         if isinstance(self.program, DriverProgram) and self.route is None:
             raise ValueError("'program.mode' = 'driver': the driver needs a [route] to drive")
         if self.braking() and self.brake.locomotive and not vehicle.has("brake"):
@@ -510,6 +592,37 @@ class Scenario(_Section):
             return None
         return self._route if self._route is not None else load_route(self.route, self.folder())
 
+    def _check_multibody(self, vehicle: MultibodyVehicle) -> None:
+        if self.track is None:
+            raise ValueError("'track': model = \"multibody\" runs on a track; give a [track] "
+                             "section (elements, irregularities)")
+        if self.train.grade != 0.0:
+            raise ValueError(f"'train.grade' = {self.train.grade}: in model = \"multibody\" the "
+                             f"grade is the track's (its elements' grade)")
+        if self.drivetrain == "flexible" and self.start.speed > 0.0:
+            raise ValueError(f"'start.speed' = {self.start.speed}: a flexible drive train starts from "
+                             f"standstill (its modal states have no rolling equilibrium yet)")
+        alignment = self.track.alignment()
+        length = alignment.end - alignment.start
+        reach = vehicle_reach(vehicle)
+        position = self.start.position if self.start.position is not None else alignment.start + reach[0] + 5.0
+        if not alignment.start + reach[0] <= position <= alignment.end - reach[1]:
+            raise ValueError(
+                f"'start.position' = {position:g} m: the vehicle ({reach[0]:.2f} m ahead of and "
+                f"{reach[1]:.2f} m behind the carbody's centre) must stand on the track "
+                f"[{alignment.start:g}, {alignment.end:g}] m ({length:g} m long)")
+
+    def start_position(self) -> float:
+        """Arc length of the carbody's centre at t = 0 [m] (multibody)."""
+        if self.start.position is not None:
+            return self.start.position
+        return self.track.alignment().start + vehicle_reach(self.vehicle_description())[0] + 5.0
+
+    def traction_vehicle(self) -> Vehicle | None:
+        """The description of the traction circuit, motors and drives (None: unpowered)."""
+        vehicle = self.vehicle_description()
+        return vehicle.traction if isinstance(vehicle, MultibodyVehicle) else vehicle
+
     def _check_drive_trains(self, vehicle: Vehicle, folder) -> None:
         """Every flexible drive-train description loads and fits the coupled simulation."""
         options = self.drivetrain_options
@@ -525,19 +638,43 @@ class Scenario(_Section):
                               mesh_variation=options.mesh_stiffness_variation,
                               gear_efficiency=efficiency, relative_to=folder)
 
+    def model_copy(self, *, update: dict | None = None, deep: bool = False) -> "Scenario":
+        """A copy with ``update``'s keys replaced, checked like a new scenario (pydantic's own copy
+        would skip validation and keep the vehicle this scenario was checked with)."""
+        if not update:
+            return super().model_copy(deep=deep)
+        data = self.model_dump(mode="python", exclude_none=True)
+        for key, value in update.items():
+            data[key] = value.model_dump(mode="python", exclude_none=True) if isinstance(value, BaseModel) else value
+        return parse_scenario(data, origin="scenario copy", folder=self._folder)
+
     def folder(self) -> str | None:
         """The folder of the scenario file (where relative paths in it are), if it came from one."""
         return self._folder
 
-    def vehicle_description(self) -> Vehicle:
+    def vehicle_description(self) -> Vehicle | MultibodyVehicle:
         """The validated vehicle with the scenario's overrides applied."""
-        return self._vehicle if self._vehicle is not None else load_vehicle(self.vehicle, dict(self.overrides))
+        if self._vehicle is not None:
+            return self._vehicle
+        if self.model == "multibody":
+            return load_multibody(self.vehicle, dict(self.overrides))
+        return load_vehicle(self.vehicle, dict(self.overrides))
 
     def plan(self):
-        """The travel program as the controller's plain data."""
+        """The travel program as the controller's plain data (None without a program)."""
+        if self.program is None:
+            return None
         if isinstance(self.program, (AutomaticProgram, DriverProgram)):
-            return self.program.plan(self.vehicle_description())
+            return self.program.plan(self.traction_vehicle())
         return self.program.plan()
+
+
+def vehicle_reach(vehicle: MultibodyVehicle) -> tuple[float, float]:
+    """How far the vehicle's wheelsets reach ahead of and behind the carbody's centre [m]."""
+    bodies = vehicle.schema.bodies
+    centre = bodies[vehicle.body_names("carbody")[0]].position.value[0]
+    xs = [bodies[n].position.value[0] - centre for n in vehicle.wheelsets()]
+    return max(xs) + 1.0, -min(xs) + 1.0
 
 
 def builtin_scenarios() -> dict[str, Path]:

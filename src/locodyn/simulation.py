@@ -35,10 +35,12 @@ from .vehicle.longitudinal import (
     TrainBrakeSetup,
     TrainData,
     build_longitudinal,
-    initial_state,
+    rolling_start,
     locomotive_length,
 )
 from .vehicle.trains import train_data
+from .solver.equilibrium import steady_state
+from .vehicle.multibody import TrackRun, build_multibody, follow_rails, rail_irregularities, steady_state_problem
 
 ABSOLUTE_TOLERANCE_FACTOR = 100.0  # atol_i = factor · rtol · typical scale of state i
 
@@ -204,8 +206,11 @@ def full_service_table(scenario: Scenario, train: TrainData | None, brakes: Brak
     return tuple(table)
 
 
-def operation(scenario: Scenario) -> Operation:
-    """What the scenario decides besides the vehicle, as the components' plain data."""
+def operation(scenario: Scenario) -> Operation | None:
+    """What the scenario decides besides the vehicle, as the components' plain data (None for an
+    unpowered multibody vehicle: it has no traction to operate)."""
+    if scenario.traction_vehicle() is None:
+        return None
     train = scenario.train
     law, settings = scenario.rail.creep_settings()
     drive = "rigid"
@@ -225,7 +230,8 @@ def operation(scenario: Scenario) -> Operation:
                                                vehicle.get("body.frontal_area", 10.0))
     return Operation(
         line_voltage=scenario.line.voltage,
-        grade=train.grade / 1000.0,
+        grade=(train.grade / 1000.0 if scenario.model == "longitudinal"
+               else float(scenario.track.alignment().grade(scenario.start_position()))),
         train=consist,
         static_friction=scenario.rail.polach_parameters()["static_friction"],
         creep_law=law,
@@ -256,6 +262,7 @@ class Simulation:
     compiled: Compiled
     userdata: tuple
     compile_time: float  # [s] generating and compiling (or loading from the cache)
+    initial: np.ndarray | None = None  # the state at t = 0 (None: zero)
 
     def atol(self) -> np.ndarray:
         return self.system.scales() * ABSOLUTE_TOLERANCE_FACTOR * self.scenario.solver.rtol
@@ -272,7 +279,10 @@ def assemble(scenario: Scenario, extend=None) -> System:
     extend: a function given the :class:`~locodyn.system.assembler.SystemBuilder` with the model's
     instances, to add and connect instances of further kinds before assembly.
     """
-    builder = build_longitudinal(scenario.vehicle_description(), operation(scenario))
+    if scenario.model == "multibody":
+        builder = build_multibody(scenario.vehicle_description(), track_run(scenario))
+    else:
+        builder = build_longitudinal(scenario.vehicle_description(), operation(scenario))
     if extend is not None:
         extend(builder)
     return builder.build()
@@ -286,9 +296,45 @@ def build(scenario="eu07-startup", overrides: dict | None = None, extend=None) -
     compiled = compile_system(system)
     data = userdata(system)
     fill_linear_block(compiled, system, data)
+    system.keep_initial()
     warm_up(compiled.rhs, compiled.events, system.event_directions, compiled.jacobian, compiled.sample,
             data, system.state_count, system.output_indices.size)
-    return Simulation(parsed, text, system, compiled, data, time.perf_counter() - started)
+    compile_time = time.perf_counter() - started
+    initial = initial_state(parsed, system, compiled, data)
+    system.reset()
+    return Simulation(parsed, text, system, compiled, data, compile_time, initial)
+
+
+def track_run(scenario: Scenario) -> TrackRun:
+    """What the multibody model needs of a scenario: the packed track, the start, the traction's
+    operation (or the rail's friction and creep law for an unpowered vehicle)."""
+    track = scenario.track.build(scenario.folder())
+    law, settings = scenario.rail.creep_settings()
+    return TrackRun(track=track.pack(), start=scenario.start_position(),
+                    initial_speed=scenario.start.speed, hold_speed=scenario.start.hold_speed,
+                    operation=operation(scenario),
+                    static_friction=scenario.rail.polach_parameters()["static_friction"],
+                    creep_law=law, creep_settings=np.asarray(settings, float))
+
+
+def initial_state(scenario: Scenario, system: System, compiled: Compiled, data) -> np.ndarray:
+    """The state at t = 0: for the longitudinal model zero, or rolling at the initial speed; for the multibody model the vehicle in
+    its steady state at the start speed (bodies settled on their springs, wheels rolling)."""
+    if scenario.model != "multibody":
+        y = np.zeros(system.state_count)
+        rolling_start(system, scenario.initial_speed, y)
+        return y
+    y0, unknowns, equations, scales, rate_scales = steady_state_problem(system, track_run(scenario))
+    rails = rail_irregularities(system)
+    measured = rails.copy()
+    rails[:] = 0.0  # the steady state on the ideal track, then placed onto the real rails
+    try:
+        y = steady_state(compiled.rhs, data, y0, unknowns, equations, scales, rate_scales,
+                         describe=system.describe_state)
+    finally:
+        rails[:] = measured
+    follow_rails(system, y)
+    return y
 
 
 class _Hybrid:
@@ -339,7 +385,7 @@ def run_to_netcdf(scenario, path, progress=None, overrides: dict | None = None, 
     built :class:`Simulation`.
     """
     simulation = scenario if isinstance(scenario, Simulation) else build(scenario, overrides, extend)
-    writer = StreamingWriter(path, simulation.system.outputs, _static_variables(simulation),
+    writer = StreamingWriter(path, _outputs(simulation), _static_variables(simulation),
                              {**_attributes(simulation, None), "complete": 0,
                               "message": "incomplete: the run was still being written"})
     try:
@@ -350,7 +396,7 @@ def run_to_netcdf(scenario, path, progress=None, overrides: dict | None = None, 
         raise
     attrs = _attributes(simulation, result)
     with writer.reader() as partial:
-        attrs |= _envelope(partial, simulation)
+        attrs |= _envelope(partial, simulation, result.message)
     return writer.finish(attrs)
 
 
@@ -361,8 +407,8 @@ def integrate_simulation(simulation: Simulation, progress=None) -> xr.Dataset:
 
 def _integrate(simulation: Simulation, progress=None, sink=None):
     system, scenario = simulation.system, simulation.scenario
-    y = np.zeros(system.state_count)
-    initial_state(system, scenario.initial_speed, y)
+    system.reset()
+    y = np.zeros(system.state_count) if simulation.initial is None else simulation.initial.copy()
     for hybrid in system.hybrids:
         hybrid.start(y)
     compiled = simulation.compiled
@@ -413,33 +459,53 @@ def _attributes(simulation: Simulation, result) -> dict:
     for hybrid in system.hybrids:
         if hasattr(hybrid, "extremes"):
             attrs.update(hybrid.extremes())
+    if scenario.model == "multibody":
+        attrs["model"] = (f"multibody (3-D bodies on the track), {scenario.drivetrain} drive train, "
+                          f"{law} creep law with transient creepage and spin")
+        attrs["hold_speed"] = int(scenario.start.hold_speed)
     return attrs
+
+
+def _outputs(simulation: Simulation) -> list:
+    """The result variables kept (the scenario's output_variables, default all)."""
+    outputs = simulation.system.outputs
+    if simulation.scenario.output_variables:
+        outputs = [o for o in outputs if o.name in simulation.scenario.output_variables]
+    return outputs
 
 
 def _static_variables(simulation: Simulation) -> dict:
     """Variables without a time axis: the wheels' nominal radii."""
-    radii = simulation.scenario.vehicle_description().per_instance("wheelset.radius")
+    scenario = simulation.scenario
+    vehicle = scenario.vehicle_description()
+    if scenario.model == "multibody":
+        radii = [float(vehicle.schema.bodies[n].radius.value) for n in vehicle.wheelsets()]
+    else:
+        radii = vehicle.per_instance("wheelset.radius")
     return {"wheel_radius": xr.Variable(("wheelset",), np.asarray(radii, float),
                                         attrs={"units": "m", "long_name": "nominal rolling radius"})}
 
 
-def _envelope(ds, simulation: Simulation) -> dict:
+def _envelope(ds, simulation: Simulation, message: str) -> dict:
     """Protection events and what took the run out of the safe envelope, as attributes."""
     system = simulation.system
     protection = sorted(entry for hybrid in system.hybrids if hasattr(hybrid, "protection_log")
                         for entry in hybrid.protection_log())
-    left = envelope_violations(ds, simulation.scenario.vehicle_description(), protection)
+    traction = simulation.scenario.traction_vehicle()
+    left = envelope_violations(ds, traction, protection) if traction is not None else []
+    if message.startswith("derailment"):
+        left.append(message)
     return {"protection_events": "\n".join(f"{t:.3f} s: {what}" for t, what in protection),
             "safe_envelope": "left" if left else "kept",
             "envelope_violations": "\n".join(left)}
 
 
 def _dataset(simulation: Simulation, result) -> xr.Dataset:
-    ds = build_dataset(simulation.system.outputs, result.times, result.samples,
+    ds = build_dataset(_outputs(simulation), result.times, result.samples,
                        _attributes(simulation, result))
     for name, variable in _static_variables(simulation).items():
         ds[name] = variable
-    ds.attrs.update(_envelope(ds, simulation))
+    ds.attrs.update(_envelope(ds, simulation, result.message))
     return ds
 
 

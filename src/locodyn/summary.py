@@ -30,6 +30,16 @@ def summarize(ds: xr.Dataset) -> dict:
                                  float(ds.attrs.get("peak_line_current", 0.0))),
         "peak_tractive_effort": float(effort.max()),
         "peak_coupler_force": float(ds.coupler_force.max()) if "coupler_force" in ds else 0.0,
+        # in-train forces: every coupler of a train of vehicle groups, tension (+) and compression (-)
+        "peak_in_train_tension": _extreme(ds, "group_coupler_force", max),
+        "peak_in_train_compression": _extreme(ds, "group_coupler_force", min),
+        "line_energy": float(ds.line_energy[-1]) if "line_energy" in ds else 0.0,
+        "line_energy_per_km": (float(ds.line_energy[-1]) / (float(ds.distance[-1]) / 1e3)
+                               if "line_energy" in ds and float(ds.distance[-1]) > 1.0 else float("nan")),
+        "substation_energy": float(ds.substation_energy[-1]) if "substation_energy" in ds else None,
+        "brake_energy": float(ds.brake_loss[-1]) if "brake_loss" in ds else 0.0,
+        "minimum_pantograph_voltage": float(ds.line_voltage.min()) if "line_voltage" in ds else None,
+        "operation_notes": [v for v in ds.attrs.get("operation_notes", "").splitlines() if v],
         "slipped": slipped,
         "first_slip": first,
         "slip_time_fraction": {int(w): float(slip.sel(wheelset=w).mean()) for w in ds.wheelset.values},
@@ -43,6 +53,13 @@ def summarize(ds: xr.Dataset) -> dict:
     }
 
 
+def _extreme(ds: xr.Dataset, name: str, which) -> float:
+    if name not in ds:
+        return 0.0
+    values = ds[name].values
+    return float(which(0.0, float(values.max() if which is max else values.min())))
+
+
 def format_summary(ds: xr.Dataset) -> str:
     s = summarize(ds)
     lines = [
@@ -54,6 +71,19 @@ def format_summary(ds: xr.Dataset) -> str:
         f"peak tractive effort  {s['peak_tractive_effort'] / 1e3:8.1f} kN",
         f"peak coupler force    {s['peak_coupler_force'] / 1e3:8.1f} kN",
     ]
+    if "group_coupler_force" in ds:
+        lines.append(f"in-train forces       {s['peak_in_train_tension'] / 1e3:8.1f} kN tension, "
+                     f"{-s['peak_in_train_compression'] / 1e3:.1f} kN compression (peaks)")
+    if s["line_energy"] or "brake_loss" in ds:
+        per_km = s["line_energy_per_km"]
+        lines.append(f"energy from the line  {s['line_energy'] / 3.6e6:8.1f} kWh"
+                     + (f" ({per_km / 3.6e6:.2f} kWh/km)" if np.isfinite(per_km) else ""))
+    if s["substation_energy"] is not None:
+        lines.append(f"from the substations  {s['substation_energy'] / 3.6e6:8.1f} kWh; lowest pantograph "
+                     f"voltage {s['minimum_pantograph_voltage']:.0f} V")
+    if "brake_loss" in ds:
+        lines.append(f"friction brake energy {s['brake_energy'] / 3.6e6:8.1f} kWh")
+    lines += [f"operation             {line}" for line in s["operation_notes"]]
     if s["slipped"]:
         first = s["first_slip"]
         shares = ", ".join(

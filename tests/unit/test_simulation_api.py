@@ -3,6 +3,7 @@ results record about the run (DESIGN §6: the scenario as TOML text, the model a
 
 import tomllib
 
+import numpy as np
 import pytest
 
 import locodyn
@@ -48,3 +49,24 @@ def test_something_that_is_not_a_scenario_is_refused(bad):
 def test_a_mistyped_builtin_name_gets_a_suggestion():
     with pytest.raises(ScenarioError, match="did you mean 'eu07-startup'"):
         locodyn.run("eu07-statup")
+
+
+def test_a_built_simulation_runs_again_as_new():
+    """A run changes the system's tables (contactor positions, relay states); a second run of the
+    same built simulation must start from the built state and give identical results."""
+    scenario, _ = locodyn.load_scenario("eu07-startup")
+    short = scenario.model_copy(update={"duration": 8.0})
+    again = locodyn.build(short)
+    first = locodyn.run(again)
+    second = locodyn.run(again)
+    assert first.attrs["events"] == second.attrs["events"]
+    for name in ("speed", "armature_current", "line_current"):
+        np.testing.assert_array_equal(first[name].values, second[name].values)
+
+
+def test_model_copy_is_checked_and_reaches_the_vehicle():
+    scenario, _ = locodyn.load_scenario("eu07-startup")
+    worn = scenario.model_copy(update={"overrides": {"wheelset[3].radius": 0.6}})
+    assert worn.vehicle_description().per_instance("wheelset.radius")[2] == 0.6
+    with pytest.raises(ValueError, match="'duration' = -1"):
+        scenario.model_copy(update={"duration": -1.0})

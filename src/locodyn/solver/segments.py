@@ -27,6 +27,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from sksundae.cvode import CVODE
 
+from ..components.base import StopRun
+
 ROOT_RETURN = 2  # CVODE status: stopped at a root of the event functions
 MAX_SEGMENT_ROWS = 20000  # output times per CVODE solve; beyond, the stretch is solved in parts
 CHUNK_ROWS = 20000  # rows of the sample buffer handed to a sink at a time
@@ -176,6 +178,8 @@ def integrate(
                 break
     except KeyboardInterrupt:  # keep what was computed, marked incomplete
         complete, message = False, f"interrupted by the user at t = {t:.6g} s"
+    except StopRun as stop:  # a kind ended the run (a derailment): keep what was computed
+        complete, message = False, str(stop)
     if hasattr(hybrid, "finish"):
         hybrid.finish(t, y)
     samples.flush()

@@ -259,79 +259,38 @@ def _connections(vehicle: Vehicle):
     return tuple(position_connection), tuple(maps), max(len(c.groups.value) for c in connections.values())
 
 
-def build_longitudinal(vehicle: Vehicle, operation: Operation) -> SystemBuilder:
-    """Instances and connections of the longitudinal model of ``vehicle`` under ``operation``.
+def energy_terms(b: SystemBuilder, flows: dict, stores: dict, absent=()):
+    """The energy balance's instances: an accumulating flow per ``flows`` entry and a store per
+    ``stores`` entry (name → long name); returns the two dicts of instances. A flow named in
+    ``absent`` is one this run cannot have: it is carried as zero, without a state, so every run
+    has every term of the balance (and is not among the returned flows)."""
+    for name in absent:
+        b.add(energy.STORE_KIND, name, entries={"energy": [(name, "J", flows[name])]})
+    return ({name: b.add(energy.FLOW_KIND, name, entries={"energy": [(name, "J", long)]})
+             for name, long in flows.items() if name not in absent},
+            {name: b.add(energy.STORE_KIND, name, entries={"energy": [(name, "J", long)]})
+             for name, long in stores.items()})
 
-    Every motor drives its wheelset (``motor.wheelset``) through a rigid or flexible drive;
-    wheelsets without a motor turn freely (``wheelset_rotation``).
+
+def add_traction(b: SystemBuilder, vehicle: Vehicle, operation: Operation, flows: dict, stores: dict,
+                 radii: list | None = None) -> dict:
+    """The traction circuit, its motors, the controller with its relays and each motor's drive,
+    connected among themselves and to the energy balance; returns {wheelset: drive}.
+
+    radii: each wheelset's rolling radius [m] (default the vehicle's). The drives' loads
+    (``contact_force``) and their kinetic energy are the caller's to connect.
     """
-    _check_topology(vehicle)
-    b = SystemBuilder()
     motors = vehicle.count("motor")
-    wheelsets = vehicle.count("wheelset")
     motor_names = [f"S{k + 1}" for k in range(motors)]
     groups = vehicle.per_instance("motor.field_group")
     position_connection, maps, branches = _connections(vehicle)
-
     circuit = b.add(traction_circuit.KIND, "circuit",
                     {"motors": motors, "groups": max(groups), "branches": branches,
                      "active_branches": max(maps[position_connection[0]]) + 1},
                     sizes={"motors": motors, "groups": max(groups), "branches": branches},
                     data=traction_circuit.topology_data([g - 1 for g in groups], maps[position_connection[0]]))
-    body = b.add(longitudinal_body.KIND, "locomotive", {"mass": vehicle["body.mass"]})
     driven = vehicle.per_instance("motor.wheelset")
-    radii = vehicle.per_instance("wheelset.radius")
-    drives = [_drive(b, vehicle, operation, w) for w in driven]
-    by_wheelset = {w: drive for w, drive in zip(driven, drives)}
-    for w in range(1, wheelsets + 1):  # unpowered wheelsets turn under their contact forces alone
-        if w not in by_wheelset:
-            by_wheelset[w] = b.add(wheelset_rotation.KIND, f"wheelset {w}", {
-                "inertia": vehicle.per_instance("wheelset.inertia")[w - 1], "wheel_radius": radii[w - 1],
-            }, coords={"wheelset": w})
-
-    contacts = []
-    for w in range(1, wheelsets + 1):
-        reference = reference_contact(vehicle, radii[w - 1])
-        for side in SIDES:
-            parameters = {
-                "reference_load": reference.normal_force, "reference_a": reference.a,
-                "reference_b": reference.b, "c11": reference.c11, "c22": reference.c22,
-                "c23": reference.c23, "shear_modulus": reference.shear_modulus,
-                "poisson_ratio": reference.poisson_ratio,
-                "relaxation_factor": relaxation_length_factor(reference.c11, reference.poisson_ratio),
-                "damping_time": vehicle["contact.tangential_damping_time"],
-                "static_friction": operation.static_friction, "creep_law": operation.creep_law,
-                "wheel_radius": radii[w - 1],
-            }
-            parameters |= {f"creep_setting_{k}": v for k, v in enumerate(operation.creep_settings)}
-            contacts.append(b.add(rolling_contact.KIND, f"wheel {w} {side}", parameters,
-                                  coords={"wheelset": w, "side": side}))
-    load_transfer = b.add(bogie_load_transfer.KIND, "load transfer", {
-        "static_axle_load": vehicle["body.mass"] * STANDARD_GRAVITY / wheelsets,
-        "carbody_mass": vehicle["body.carbody_mass"], "coupler_height": vehicle["body.coupler_height"],
-        "linkage_height": vehicle["body.traction_linkage_height"],
-        "carbody_centre_of_gravity_height": vehicle["body.carbody_centre_of_gravity_height"],
-        "pivot_distance": vehicle["body.bogie_pivot_distance"], "wheelbase": vehicle["body.bogie_wheelbase"],
-    }, data=np.zeros(2))
-    route = _route_parts(operation.route, vehicle, operation) if operation.route is not None else None
-    train = _add_train(b, vehicle, operation, route)
-    davis = operation.light_engine_resistance or (
-        vehicle["running_resistance.a"], vehicle["running_resistance.b"], vehicle["running_resistance.c"])
-    resistance_parameters = {
-        "mass": vehicle["body.mass"], "coefficient_a": davis[0], "coefficient_b": davis[1],
-        "coefficient_c": davis[2], "grade": operation.grade, "creep_speed": CREEP_SPEED,
-    }
-    resistance_data = None
-    if route is not None:
-        length = locomotive_length(vehicle)
-        resistance_parameters |= {
-            "route": 1.0, "route_start": route.start, "length": length,
-            "packed_size": route.packed.size, "curve_resistance": float(operation.curve_resistance),
-            "elevation_reference": route.mean_elevation(route.start, length),
-        }
-        resistance_data = route.blob
-    resistance = b.add(running_resistance.KIND, "locomotive resistance", resistance_parameters,
-                       data=resistance_data)
+    drives = [_drive(b, vehicle, operation, w, radii) for w in driven]
     motor_instances = []
     for k in range(motors):
         parameters = {key: vehicle.per_instance(f"motor.{key}")[k] for key in (
@@ -364,19 +323,10 @@ def build_longitudinal(vehicle: Vehicle, operation: Operation) -> SystemBuilder:
         switching_loss="switching_loss",
         slip_protection=operation.slip_protection,
     ))
-    flows = {name: b.add(energy.FLOW_KIND, name, entries={"energy": [(name, "J", long)]})
-             for name, long in ENERGY_FLOWS.items() if _needs_flow(name, operation)}
-    for name, long in ENERGY_FLOWS.items():  # a term this run cannot have: zero, without a state
-        if name not in flows:
-            b.add(energy.STORE_KIND, name, entries={"energy": [(name, "J", long)]})
-    stores = {name: b.add(energy.STORE_KIND, name, entries={"energy": [(name, "J", long)]})
-              for name, long in ENERGY_STORES.items()}
-
-    # --- connections
     for k, motor in enumerate(motor_instances):
         b.connect(motor, "armature_current", (circuit, "armature_current", k))
         b.connect(motor, "field_current", (circuit, "field_current", k))
-        b.connect(motor, "speed", (by_wheelset[driven[k]], "motor_speed"))
+        b.connect(motor, "speed", (drives[k], "motor_speed"))
         b.connect(motor, "winding_loss", (flows["winding_loss"], "power"))
         b.connect(motor, "conversion_loss", (flows["conversion_loss"], "power"))
         b.connect(motor, "magnetic_energy", (stores["stored_energy"], "energy"))
@@ -395,6 +345,73 @@ def build_longitudinal(vehicle: Vehicle, operation: Operation) -> SystemBuilder:
         b.connect(drive, "gear_loss", (flows["gear_loss"], "power"))
         if drive.kind is flexible_drive.KIND:
             b.connect(drive, "elastic_energy", (stores["stored_energy"], "energy"))
+    return dict(zip(driven, drives))
+
+
+def build_longitudinal(vehicle: Vehicle, operation: Operation) -> SystemBuilder:
+    """Instances and connections of the longitudinal model of ``vehicle`` under ``operation``.
+
+    Every motor drives its wheelset (``motor.wheelset``) through a rigid or flexible drive;
+    wheelsets without a motor turn freely (``wheelset_rotation``).
+    """
+    _check_topology(vehicle)
+    b = SystemBuilder()
+    wheelsets = vehicle.count("wheelset")
+    flows, stores = energy_terms(b, ENERGY_FLOWS, ENERGY_STORES,
+                                 absent=[n for n in ENERGY_FLOWS if not _needs_flow(n, operation)])
+    body = b.add(longitudinal_body.KIND, "locomotive", {"mass": vehicle["body.mass"]})
+    by_wheelset = add_traction(b, vehicle, operation, flows, stores)
+    radii = vehicle.per_instance("wheelset.radius")
+    for w in range(1, wheelsets + 1):  # unpowered wheelsets turn under their contact forces alone
+        if w not in by_wheelset:
+            by_wheelset[w] = b.add(wheelset_rotation.KIND, f"wheelset {w}", {
+                "inertia": vehicle.per_instance("wheelset.inertia")[w - 1], "wheel_radius": radii[w - 1],
+            }, coords={"wheelset": w})
+
+    contacts = []
+    for w in range(1, wheelsets + 1):
+        reference = reference_contact(vehicle, radii[w - 1])
+        for side in SIDES:
+            parameters = {
+                "reference_load": reference.normal_force, "reference_a": reference.a,
+                "reference_b": reference.b, "c11": reference.c11, "c22": reference.c22,
+                "c23": reference.c23, "shear_modulus": reference.shear_modulus,
+                "poisson_ratio": reference.poisson_ratio,
+                "relaxation_factor": relaxation_length_factor(reference.c11, reference.poisson_ratio),
+                "damping_time": vehicle["contact.tangential_damping_time"],
+                "static_friction": operation.static_friction, "creep_law": operation.creep_law,
+                "wheel_radius": radii[w - 1],
+            }
+            parameters |= {f"creep_setting_{k}": v for k, v in enumerate(operation.creep_settings)}
+            contacts.append(b.add(rolling_contact.KIND, f"wheel {w} {side}", parameters,
+                                  coords={"wheelset": w, "side": side}))
+    load_transfer = b.add(bogie_load_transfer.KIND, "load transfer", {
+        "static_axle_load": vehicle["body.mass"] * STANDARD_GRAVITY / wheelsets,
+        "carbody_mass": vehicle["body.carbody_mass"], "coupler_height": vehicle["body.coupler_height"],
+        "linkage_height": vehicle["body.traction_linkage_height"],
+        "carbody_centre_of_gravity_height": vehicle["body.carbody_centre_of_gravity_height"],
+        "pivot_distance": vehicle["body.bogie_pivot_distance"], "wheelbase": vehicle["body.bogie_wheelbase"],
+    }, data=np.zeros(2))
+    route = _route_parts(operation.route) if operation.route is not None else None
+    train = add_train(b, operation, flows, stores, vehicle, route)
+    davis = operation.light_engine_resistance or (
+        vehicle["running_resistance.a"], vehicle["running_resistance.b"], vehicle["running_resistance.c"])
+    resistance_parameters = {
+        "mass": vehicle["body.mass"], "coefficient_a": davis[0], "coefficient_b": davis[1],
+        "coefficient_c": davis[2], "grade": operation.grade, "creep_speed": CREEP_SPEED,
+    }
+    resistance_data = None
+    if route is not None:
+        length = locomotive_length(vehicle)
+        resistance_parameters |= {
+            "route": 1.0, "route_start": route.start, "length": length,
+            "packed_size": route.packed.size, "curve_resistance": float(operation.curve_resistance),
+            "elevation_reference": route.mean_elevation(route.start, length),
+        }
+        resistance_data = route.blob
+    resistance = b.add(running_resistance.KIND, "locomotive resistance", resistance_parameters,
+                       data=resistance_data)
+
     for w, wheelset in by_wheelset.items():
         b.connect(wheelset, "contact_force", (contacts[2 * (w - 1)], "force"), (contacts[2 * (w - 1) + 1], "force"))
         b.connect(wheelset, "kinetic_energy", (stores["kinetic_energy"], "energy"))
@@ -420,13 +437,6 @@ def build_longitudinal(vehicle: Vehicle, operation: Operation) -> SystemBuilder:
         b.connect(train, "locomotive_speed", (body, "speed"))
         b.connect(train, "locomotive_distance", (body, "distance"))
         b.connect(train, "locomotive_force", (body, "external_force"))
-        b.connect(train, "resistance_work", (flows["running_resistance_work"], "power"))
-        b.connect(train, "coupler_damping_loss", (flows["coupler_damping_loss"], "power"))
-        b.connect(train, "kinetic_energy", (stores["kinetic_energy"], "energy"))
-        b.connect(train, "potential_energy", (stores["potential_energy"], "energy"))
-        b.connect(train, "elastic_energy", (stores["stored_energy"], "energy"))
-        if train.kind is train_consist.KIND and "curve_resistance_work" in flows:
-            b.connect(train, "curve_work", (flows["curve_resistance_work"], "power"))
     if operation.brakes is not None:
         _add_brakes(b, vehicle, operation, train, by_wheelset, body, flows)
     if operation.driver is not None or operation.brake_entries:
@@ -438,6 +448,7 @@ def build_longitudinal(vehicle: Vehicle, operation: Operation) -> SystemBuilder:
         }, data=route_status.route_data(route.route.limit_starts, route.route.limits, route.packed))
         b.connect(status, "distance", (body, "distance"))
     if operation.supply is not None:
+        circuit = next(i for i in b.instances if i.kind is traction_circuit.KIND)
         _add_supply(b, operation, circuit, body)
     return b
 
@@ -479,7 +490,7 @@ class RouteParts:
         return float(body_on_route(self.packed, self.integrals, front, length, np.zeros(WORKSPACE))[2])
 
 
-def _route_parts(route: Route, vehicle: Vehicle, operation: Operation) -> RouteParts:
+def _route_parts(route: Route) -> RouteParts:
     packed = route.packed()
     return RouteParts(route, packed, elevation_integrals(packed))
 
@@ -490,33 +501,47 @@ def _uses_consist(operation: Operation) -> bool:
     return t.groups > 1 or operation.route is not None or operation.brakes is not None
 
 
-def _add_train(b: SystemBuilder, vehicle: Vehicle, operation: Operation, route: RouteParts | None):
+def add_train(b: SystemBuilder, operation: Operation, flows: dict, stores: dict,
+              vehicle: Vehicle | None = None, route: RouteParts | None = None):
+    """The trailing train, if the operation has one, with its energy terms connected; the caller
+    connects it to the locomotive (speed, distance, force). One mass (``trailing_train``), or
+    groups of vehicles on couplers (``train_consist``) when the operation has groups, a route or
+    a brake (then ``vehicle`` gives the locomotive's length)."""
     if operation.train is None or not operation.train.mass > 0.0:
         return None
     t = operation.train
     if not _uses_consist(operation):
-        return b.add(trailing_train.KIND, "train", {
+        train = b.add(trailing_train.KIND, "train", {
             "mass": t.mass, "coefficient_a": t.coefficient_a, "coefficient_b": t.coefficient_b,
             "coefficient_c": t.coefficient_c, "grade": operation.grade, "creep_speed": CREEP_SPEED,
             "coupler_stiffness": t.coupler_stiffness, "coupler_damping": t.coupler_damping,
         })
-    loco = locomotive_length(vehicle)
-    parameters = {
-        "groups": t.groups, "mass": t.mass, "length": t.length, "locomotive_length": loco,
-        "coefficient_a": t.coefficient_a, "coefficient_b": t.coefficient_b,
-        "coefficient_c": t.coefficient_c, "grade": operation.grade, "creep_speed": CREEP_SPEED,
-        "coupler_stiffness": t.coupler_stiffness, "coupler_damping": t.coupler_damping,
-    }
-    data = None
-    if route is not None:
-        group = t.length / t.groups
-        reference = np.mean([route.mean_elevation(route.start - loco - k * group, group)
-                             for k in range(t.groups)])
-        parameters |= {"route": 1.0, "route_start": route.start, "packed_size": route.packed.size,
-                       "curve_resistance": float(operation.curve_resistance),
-                       "elevation_reference": float(reference)}
-        data = route.blob
-    return b.add(train_consist.KIND, "train", parameters, sizes={"groups": t.groups}, data=data)
+    else:
+        loco = locomotive_length(vehicle)
+        parameters = {
+            "groups": t.groups, "mass": t.mass, "length": t.length, "locomotive_length": loco,
+            "coefficient_a": t.coefficient_a, "coefficient_b": t.coefficient_b,
+            "coefficient_c": t.coefficient_c, "grade": operation.grade, "creep_speed": CREEP_SPEED,
+            "coupler_stiffness": t.coupler_stiffness, "coupler_damping": t.coupler_damping,
+        }
+        data = None
+        if route is not None:
+            group = t.length / t.groups
+            reference = np.mean([route.mean_elevation(route.start - loco - k * group, group)
+                                 for k in range(t.groups)])
+            parameters |= {"route": 1.0, "route_start": route.start, "packed_size": route.packed.size,
+                           "curve_resistance": float(operation.curve_resistance),
+                           "elevation_reference": float(reference)}
+            data = route.blob
+        train = b.add(train_consist.KIND, "train", parameters, sizes={"groups": t.groups}, data=data)
+        if "curve_resistance_work" in flows:
+            b.connect(train, "curve_work", (flows["curve_resistance_work"], "power"))
+    b.connect(train, "resistance_work", (flows["running_resistance_work"], "power"))
+    b.connect(train, "coupler_damping_loss", (flows["coupler_damping_loss"], "power"))
+    b.connect(train, "kinetic_energy", (stores["kinetic_energy"], "energy"))
+    b.connect(train, "potential_energy", (stores["potential_energy"], "energy"))
+    b.connect(train, "elastic_energy", (stores["stored_energy"], "energy"))
+    return train
 
 
 def _add_brakes(b, vehicle, operation, train, by_wheelset, body, flows) -> None:
@@ -604,7 +629,7 @@ def _add_supply(b, operation, circuit, body) -> None:
     b.connect(circuit, "pantograph_voltage", (line, "pantograph_voltage"))
 
 
-def initial_state(system, speed: float, y) -> None:
+def rolling_start(system, speed: float, y) -> None:
     """Set y to the train rolling at speed [m/s]: the locomotive, every group of the train and
     every wheelset at that speed (rolling without creep), currents and pressures zero."""
     if speed == 0.0:
@@ -628,10 +653,10 @@ def initial_state(system, speed: float, y) -> None:
 _REDUCED_CACHE: dict = {}
 
 
-def _drive(b: SystemBuilder, vehicle: Vehicle, operation: Operation, wheelset: int):
+def _drive(b: SystemBuilder, vehicle: Vehicle, operation: Operation, wheelset: int, radii=None):
     """The drive of one wheelset, rigid or flexible."""
     w = wheelset - 1
-    radius = vehicle.per_instance("wheelset.radius")[w]
+    radius = (radii or vehicle.per_instance("wheelset.radius"))[w]
     label = f"drive {wheelset}"
     coords = {"wheelset": wheelset}
     if operation.drive == "rigid":
