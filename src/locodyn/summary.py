@@ -38,7 +38,9 @@ def summarize(ds: xr.Dataset) -> dict:
                                if "line_energy" in ds and float(ds.distance[-1]) > 1.0 else float("nan")),
         "substation_energy": float(ds.substation_energy[-1]) if "substation_energy" in ds else None,
         "brake_energy": float(ds.brake_loss[-1]) if "brake_loss" in ds else 0.0,
-        "minimum_pantograph_voltage": float(ds.line_voltage.min()) if "line_voltage" in ds else None,
+        # while the train draws current (at position 0 the circuit is disconnected and shows 0 V)
+        "minimum_pantograph_voltage": (float(ds.line_voltage.where(np.abs(ds.line_current) > 1.0).min())
+                                       if "line_voltage" in ds else None),
         "operation_notes": [v for v in ds.attrs.get("operation_notes", "").splitlines() if v],
         "slipped": slipped,
         "first_slip": first,

@@ -257,8 +257,8 @@ def supplied():
 def test_pantograph_voltage_by_ohms_law(supplied):
     """U = U0 − I R(x), R(x) = (R_i + r'(x − a)) ‖ (R_i + r'(b − x)): two feeds in parallel
     (Ohm's and Kirchhoff's laws) with the defaults of data/trains.toml, at every sample, the
-    pantograph 8 m behind the front, while the line breaker is closed (open, the circuit shows no
-    voltage). Tolerance 1e-9 relative: the relation is algebraic."""
+    pantograph 8 m behind the front, once the controller has left position 0 (before, the
+    circuit is not connected and shows no voltage). Tolerance 1e-9 relative: the relation is algebraic."""
     ds = supplied
     s = train_data("supply")
     x = ds.distance.values - s["pantograph_offset"]
@@ -266,7 +266,7 @@ def test_pantograph_voltage_by_ohms_law(supplied):
     r2 = s["internal_resistance"] + s["resistance_per_metre"] * (7000.0 - x)
     expected = s["voltage"] - ds.line_current.values * r1 * r2 / (r1 + r2)
     assert float(ds.line_current.max()) > 500.0
-    closed = ds.line_breaker_closed.values > 0.5
+    closed = ds.controller_position.values > 0
     assert closed.sum() > 0.9 * closed.size
     np.testing.assert_allclose(ds.line_voltage.values[closed], expected[closed], rtol=1e-9)
 
@@ -279,3 +279,44 @@ def test_supply_balance(supplied, energy_sinks):
         float(ds.line_energy[-1] + ds.supply_loss[-1]), rel=BALANCE_TOLERANCE)
     assert float(ds.supply_loss[-1]) > 0
     assert balance_residual(ds, energy_sinks) < BALANCE_TOLERANCE
+
+
+# --- a route with a driver ---------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def passenger_route():
+    return locodyn.run({**_builtin("eu07-passenger-125"), "output_interval": 0.5})
+
+
+def test_the_driver_keeps_the_limits_stops_and_ends_at_the_route_end(passenger_route):
+    """The built-in passenger run: never more than the driver's brake band (3 km/h) plus the
+    braking reaction above the limit at the front; a standstill of the dwell (60 s) at the
+    timetable stop at 31 km (within 50 m: the driver's final braking is by its braking curve, not
+    a stopping marker); the run ends stopping within 50 m before the route's end."""
+    ds = passenger_route
+    assert ds.attrs["complete"] == 1
+    over = (ds.speed - ds.speed_limit).values.max()
+    assert over < 5.0 * KMH
+    standing = (np.abs(ds.speed.values) < 0.05) & (np.abs(ds.route_position.values - 31000.0) < 50.0)
+    assert standing.sum() * 0.5 >= 59.0
+    end = float(ds.route_position[-1])
+    # the run ends between samples once the speed is below 0.05 m/s; the last sample is at most one
+    # output interval (0.5 s) of the final braking (< 0.5 m/s²) before it
+    assert 59950.0 < end and float(ds.speed[-1]) < 0.05 + 0.5 * 0.5
+
+
+def test_route_run_energy_balance_and_figures(passenger_route, energy_sinks):
+    """Over the whole route with substations: substation energy = line energy + supply loss; the
+    line energy closes against every sink (the brake loss, the curve resistance's work); the
+    summary gives run time, energy per km and in-train forces."""
+    from locodyn.summary import summarize
+
+    ds = passenger_route
+    assert float(ds.substation_energy[-1]) == pytest.approx(
+        float(ds.line_energy[-1] + ds.supply_loss[-1]), rel=BALANCE_TOLERANCE)
+    assert balance_residual(ds, energy_sinks) < BALANCE_TOLERANCE
+    assert float(ds.brake_loss[-1]) > 0 and float(ds.curve_resistance_work[-1]) > 0
+    s = summarize(ds)
+    assert s["line_energy_per_km"] == pytest.approx(s["line_energy"] / (s["final_distance"] / 1e3))
+    assert s["peak_in_train_tension"] > 0 > s["peak_in_train_compression"]
+    assert 1500.0 < s["minimum_pantograph_voltage"] < 3300.0
