@@ -9,7 +9,7 @@ Prints:
   duration (a route is driven to its end sooner), ~190 result columns;
 - for comparison, the shorter duration held in memory (`locodyn.run`).
 
-Usage: python benchmarks/bench_route.py [--repeat N] [--long SECONDS]
+Usage: python benchmarks/bench_route.py [--repeat N] [--long SECONDS] [--interval SECONDS]
 """
 
 from __future__ import annotations
@@ -60,12 +60,21 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--long", type=float, default=7200.0, help="[s] the long run's duration")
+    parser.add_argument("--interval", type=float, default=None,
+                        help="[s] output interval of the route run (default the scenario's, 0.1 s)")
     args = parser.parse_args()
 
     import locodyn
 
     started = time.perf_counter()
-    simulation = locodyn.build("eu07-freight-hilly")  # compile or load the cache
+    scenario = "eu07-freight-hilly"
+    if args.interval is not None:
+        import tomllib
+        from importlib import resources
+
+        text = (resources.files("locodyn") / "data" / "scenarios" / f"{scenario}.toml").read_text()
+        scenario = tomllib.loads(text) | {"output_interval": args.interval}
+    simulation = locodyn.build(scenario)  # compile or load the cache
     print(f"build (assembly, compile or cache load, warm-up): {time.perf_counter() - started:.1f} s")
     walls = []
     for _ in range(args.repeat):
