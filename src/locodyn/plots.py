@@ -425,6 +425,42 @@ def _mark_frequencies(ax, frequencies: dict, top: float):
 
 # --- all of them ---------------------------------------------------------------------------------
 
+def plot_route(ds: xr.Dataset):
+    """A run over a route against the locomotive's chainage [km]: speed with the speed limit at
+    the front, grade, line current and pantograph voltage, coupler forces (locomotive–train and
+    in-train), and each wheelset's gear-mesh torque — how the drive is loaded on the gradients."""
+    fig, axes = figure_rows(ds, 5, "Route", height=2.2)
+    km = ds.route_position / 1e3
+    axes[0].plot(km, ds.speed * KMH, label="locomotive")
+    axes[0].plot(km, ds.speed_limit * KMH, color="k", linewidth=1.0, drawstyle="steps-post",
+                 label="speed limit")
+    axes[0].set_ylabel("speed [km/h]")
+    axes[1].plot(km, ds.route_grade * 1e3, color="tab:brown")
+    axes[1].set_ylabel("grade [‰]")
+    axes[2].plot(km, ds.line_current)
+    axes[2].set_ylabel("line current [A]")
+    if "substation_energy" in ds:
+        twin = axes[2].twinx()
+        drawing = np.abs(ds.line_current) > 1.0  # with the circuit disconnected it shows 0 V
+        twin.plot(km, ds.line_voltage.where(drawing), color="tab:red", linewidth=0.8)
+        twin.set_ylabel("pantograph voltage [V]", color="tab:red")
+    axes[3].plot(km, ds.coupler_force / 1e3, label="locomotive–train")
+    if "group_coupler_force" in ds:
+        for k, group in enumerate(ds.group_coupler_force.coords[ds.group_coupler_force.dims[1]].values):
+            if k == 0:
+                continue  # the first is the locomotive's coupler, drawn above
+            axes[3].plot(km, ds.group_coupler_force.isel({ds.group_coupler_force.dims[1]: k}) / 1e3,
+                         linewidth=0.8, label=f"ahead of group {group}")
+    axes[3].set_ylabel("coupler force [kN]")
+    for ws in ds.wheelset.values:
+        axes[4].plot(km, ds.gear_mesh_torque.sel(wheelset=ws) / 1e3, linewidth=0.8,
+                     label=f"wheelset {ws}")
+    axes[4].set_ylabel("gear-mesh torque [kN m]")
+    finish_figure(fig, axes)
+    axes[-1].set_xlabel("chainage of the locomotive's front [km]")
+    return fig
+
+
 REQUIRED_FOR_PLOTS = (
     "controller_position", "field_weakening_step", "speed", "train_speed",
     "wheelset_angular_speed", "armature_current", "field_current", "line_current", "motor_torque",
@@ -501,6 +537,8 @@ def figures_for(ds: xr.Dataset) -> dict:
         figures.update(multibody_figures(ds))
     else:
         figures = dict(FIGURES)
+    if "route_position" in ds and "gear_mesh_torque" in ds:
+        figures["route"] = plot_route
     if "gear_mesh_torque" in ds:
         figures["pair_torques"] = plot_pair_torques
         if ds.attrs.get("drivetrain") == "flexible":

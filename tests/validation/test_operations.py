@@ -320,3 +320,20 @@ def test_route_run_energy_balance_and_figures(passenger_route, energy_sinks):
     assert s["line_energy_per_km"] == pytest.approx(s["line_energy"] / (s["final_distance"] / 1e3))
     assert s["peak_in_train_tension"] > 0 > s["peak_in_train_compression"]
     assert 1500.0 < s["minimum_pantograph_voltage"] < 3300.0
+
+
+def test_the_route_figure_draws_the_run_against_the_chainage(passenger_route):
+    """`locodyn plot` of a route run adds the route figure: its curves are the variables in the
+    figure's units against the chainage in km (speed and limit in km/h, grade in ‰)."""
+    import matplotlib.pyplot as plt
+
+    from locodyn.plots import figures_for
+
+    ds = passenger_route
+    figure = figures_for(ds)["route"](ds)
+    speed, limit = figure.axes[0].lines[:2]
+    np.testing.assert_allclose(speed.get_xdata(), ds.route_position.values / 1e3)
+    np.testing.assert_allclose(speed.get_ydata(), ds.speed.values * 3.6)
+    np.testing.assert_allclose(limit.get_ydata(), ds.speed_limit.values * 3.6)
+    np.testing.assert_allclose(figure.axes[1].lines[0].get_ydata(), ds.route_grade.values * 1e3)
+    plt.close(figure)
