@@ -39,7 +39,7 @@ from .vehicle.longitudinal import (
     locomotive_length,
 )
 from .vehicle.trains import train_data
-from .solver.equilibrium import steady_state
+from .solver.equilibrium import EquilibriumError, steady_state
 from .vehicle.multibody import (TrackRun, build_multibody, follow_rails, rail_irregularities, speed_holds,
                                 steady_state_problem)
 
@@ -335,6 +335,11 @@ def initial_state(scenario: Scenario, system: System, compiled: Compiled, data) 
     try:
         y = steady_state(compiled.rhs, data, y0, unknowns, equations, scales, rate_scales,
                          describe=system.describe_state)
+    except EquilibriumError as error:
+        raise EquilibriumError(
+            f"start: the vehicle does not settle at start.speed = {scenario.start.speed:g} m/s at "
+            f"chainage {scenario.start_position():g} m: {error}; start on straight track before the "
+            f"curve (the run then enters it), or at a lower speed") from None
     finally:
         rails[:] = measured
         hold[:] = held
