@@ -6,15 +6,11 @@ hold what :func:`locodyn.run` returns (the same samples, bit for bit: the same i
 marked incomplete while it is written, and keep everything up to a failure.
 """
 
-import math
-
 import numpy as np
 import pytest
 import xarray as xr
-from numba import njit
 
 import locodyn
-from locodyn.components.base import Kind, Parameter, State, Stage, kind_columns
 from locodyn.solver import segments
 
 SHORT = {"duration": 3.0, "output_interval": 0.01, "train": {"mass": 400000.0},
@@ -63,33 +59,25 @@ def test_the_file_says_incomplete_while_it_is_written(tmp_path, monkeypatch):
         assert ds.attrs["complete"] == 1
 
 
-PARAMETERS = (Parameter("failure_time", "s", "time from which the rate is not a number"),)
-STATES = (State("level", "1", 1.0, "a quantity that fails"),)
-P, L, _ = kind_columns(PARAMETERS, ())
-
-
-@njit(cache=True)
-def failing(t, y, dydt, s, p, l, x, d):
-    for i in range(p.shape[0]):
-        dydt[x[i]] = 1.0 if t < p[i, P.failure_time] else math.nan
-
-
-FAILING = Kind(name="failing_quantity", description="fails at a time", parameters=PARAMETERS,
-               states=STATES, stages=(Stage("rate", failing),))
-
-
-def add_failure(builder):
-    builder.add(FAILING, "failure", {"failure_time": 1.5})
-
-
-def test_a_run_failing_part_way_leaves_everything_up_to_the_failure(tmp_path, monkeypatch):
+def test_a_run_stopped_part_way_leaves_everything_up_to_then(tmp_path, monkeypatch):
+    """An interrupt after 1.5 s (the integrator's early end, as a solver failure takes it: the loop
+    ends, the last chunk is flushed, the run is marked incomplete): the file holds every sample up
+    to then, complete = 0, under the requested name. (A solver failure's own message is tested in
+    tests/unit/solver/test_segments.py; a new kind here would cost a compilation of its own.)"""
     monkeypatch.setattr(segments, "CHUNK_ROWS", 40)
-    path = locodyn.run_to_netcdf(SHORT, tmp_path / "run.nc", extend=add_failure)
+
+    def interrupt(t):
+        if t > 1.5:
+            raise KeyboardInterrupt
+
+    path = locodyn.run_to_netcdf(SHORT, tmp_path / "run.nc", progress=interrupt)
     with xr.open_dataset(path, engine="h5netcdf") as ds:
         assert ds.attrs["complete"] == 0
-        assert ds.attrs["message"].startswith("solver stopped at t = 1.5")
-        assert 1.3 < float(ds.time[-1]) <= 1.5
+        assert ds.attrs["message"].startswith("interrupted by the user at t = ")
+        stopped = float(ds.attrs["message"].split("t = ")[1].split(" s")[0])
+        assert 1.5 < stopped and abs(float(ds.time[-1]) - stopped) <= 0.01 + 1e-9
         assert np.all(np.diff(ds.time.values) > 0)
+        assert ds.sizes["time"] == int(round(float(ds.time[-1]) / 0.01)) + 1
     assert not list(tmp_path.glob("*.part"))
 
 
