@@ -256,7 +256,7 @@ def test_validate_good_file(tmp_path):
     good = write_scenario(tmp_path, GOOD, "good.toml")
     result = invoke("validate", good)
     assert result.exit_code == 0
-    assert "valid (5 s, program table)" in result.stdout
+    assert "valid (5 s, longitudinal, rigid drive train, dry rail, program table)" in result.stdout
 
 
 def test_validate_bad_file(tmp_path):
