@@ -4,7 +4,7 @@
 component that contributes to it, is integrated into a state — a quadrature, which nothing reads
 back. ``energy_store``: one instance per stored energy (kinetic, potential, strain and magnetic),
 the sum of the components' contributions at each instant. Each instance's result variable is
-named after its entry, with its own long name.
+its entry: name, units and long name (the builder gives the term's own).
 """
 
 from numba import njit
