@@ -250,6 +250,24 @@ class _Braking(_Section):
         return tuple(sorted(entries))
 
 
+def notching_problems(final_position: int | None, field_weakening: int, vehicle: Vehicle) -> list[str]:
+    """What the vehicle's controller cannot do of automatic notching to ``final_position`` (None:
+    its highest) with ``field_weakening`` steps there."""
+    last, running, steps = controller_range(vehicle)
+    final = final_position or last
+    found = []
+    if final > last:
+        found.append(f"'program.final_position' = {final}: Input should be less than or equal to "
+                     f"{last} (the highest controller position of vehicle '{vehicle.name}')")
+    if field_weakening > steps:
+        found.append(f"'program.field_weakening' = {field_weakening}: Input should be less than "
+                     f"or equal to {steps} (the field-weakening steps of vehicle '{vehicle.name}')")
+    if field_weakening > 0 and final not in running:
+        found.append(f"'program.field_weakening' = {field_weakening} needs final_position in "
+                     f"{running}, not {final}")
+    return found
+
+
 class TableProgram(_Braking):
     mode: Literal["table"]
     """A timetable of controller positions and field-weakening steps."""
@@ -317,19 +335,7 @@ class AutomaticProgram(_Braking):
                              self.start_time)
 
     def problems(self, vehicle: Vehicle) -> list[str]:
-        last, running, steps = controller_range(vehicle)
-        final = self.final_position or last
-        found = []
-        if final > last:
-            found.append(f"'program.final_position' = {final}: Input should be less than or equal to "
-                         f"{last} (the highest controller position of vehicle '{vehicle.name}')")
-        if self.field_weakening > steps:
-            found.append(f"'program.field_weakening' = {self.field_weakening}: Input should be less than "
-                         f"or equal to {steps} (the field-weakening steps of vehicle '{vehicle.name}')")
-        if self.field_weakening > 0 and final not in running:
-            found.append(f"'program.field_weakening' = {self.field_weakening} needs final_position in "
-                         f"{running}, not {final}")
-        return found
+        return notching_problems(self.final_position, self.field_weakening, vehicle)
 
 
 class DriverProgram(_Section):
@@ -360,19 +366,7 @@ class DriverProgram(_Section):
         return DriverPlan(self.current_limit, self.final_position or last, self.field_weakening)
 
     def problems(self, vehicle: Vehicle) -> list[str]:
-        last, running, steps = controller_range(vehicle)
-        final = self.final_position or last
-        found = []
-        if final > last:
-            found.append(f"'program.final_position' = {final}: Input should be less than or equal to "
-                         f"{last} (the highest controller position of vehicle '{vehicle.name}')")
-        if self.field_weakening > steps:
-            found.append(f"'program.field_weakening' = {self.field_weakening}: Input should be less than "
-                         f"or equal to {steps} (the field-weakening steps of vehicle '{vehicle.name}')")
-        if self.field_weakening > 0 and final not in running:
-            found.append(f"'program.field_weakening' = {self.field_weakening} needs final_position in "
-                         f"{running}, not {final}")
-        return found
+        return notching_problems(self.final_position, self.field_weakening, vehicle)
 
     def brake_entries(self) -> tuple:
         return ()

@@ -347,7 +347,7 @@ def initial_state(scenario: Scenario, system: System, compiled: Compiled, data) 
     return y
 
 
-class _Hybrid:
+class HybridDispatch:
     """Dispatches the integrator's discrete calls to the kinds' Python parts."""
 
     def __init__(self, system: System):
@@ -424,7 +424,7 @@ def _integrate(simulation: Simulation, progress=None, sink=None):
     compiled = simulation.compiled
     return integrate(
         compiled.rhs, compiled.events, system.event_directions, compiled.sample, simulation.userdata,
-        y, _Hybrid(system), scenario.duration, scenario.output_interval, system.output_indices.size,
+        y, HybridDispatch(system), scenario.duration, scenario.output_interval, system.output_indices.size,
         scenario.solver.rtol, simulation.atol(), max_step=scenario.solver.max_step,
         max_order=simulation.max_order(), jacobian=compiled.jacobian, progress=progress,
         describe_state=system.describe_state, sink=sink,

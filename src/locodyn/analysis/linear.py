@@ -24,7 +24,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..simulation import Simulation, build, resolve_scenario, track_run
+from ..simulation import HybridDispatch, Simulation, build, resolve_scenario, track_run
 from ..solver.segments import integrate
 from ..solver.equilibrium import EquilibriumError, steady_state
 from ..vehicle.multibody import rail_irregularities, steady_state_problem
@@ -36,30 +36,6 @@ __all__ = ["LinearModel", "Linearisation", "dynamic_states", "jacobian_step_stud
 RAMP_START, RAMP_STEPS = 5.0, 6  # [m/s], speeds of a continuation ramp
 SETTLE_TIME = 4.0  # [s] of motion from a poor first guess before the steady-state solve
 CENTRAL_STEP = 1e-6  # relative to each state's typical scale (study: jacobian_step_study)
-
-
-class _Discrete:
-    """The system's discrete parts for a settling run (no scheduled actions, events as they come)."""
-
-    def __init__(self, system):
-        self.system = system
-        self.parts = {id(t.kind): h for t, h in zip([t for t in system.tables if t.kind.hybrid is not None],
-                                                     system.hybrids)}
-
-    def next_time(self, t):
-        return min((h.next_time(t) for h in self.system.hybrids), default=np.inf)
-
-    def at_time(self, t, y):
-        for h in self.system.hybrids:
-            h.at_time(t, y)
-
-    def at_event(self, index, t, y):
-        k, row, name = self.system.describe_event(index)
-        self.parts[id(self.system.kinds[k])].at_event(row, name, t, y)
-
-    def finish(self, t, y):
-        for h in self.system.hybrids:
-            h.finish(t, y)
 
 
 def dynamic_states(system) -> np.ndarray:
@@ -169,7 +145,7 @@ class Linearisation:
         for hybrid in system.hybrids:
             hybrid.start(y)
         result = integrate(sim.compiled.rhs, sim.compiled.events, system.event_directions,
-                           sim.compiled.sample, sim.userdata, y, _Discrete(system), SETTLE_TIME,
+                           sim.compiled.sample, sim.userdata, y, HybridDispatch(system), SETTLE_TIME,
                            SETTLE_TIME, system.output_indices.size, sim.scenario.solver.rtol,
                            sim.atol(), jacobian=sim.compiled.jacobian)
         system.reset()

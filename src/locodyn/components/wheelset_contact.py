@@ -37,7 +37,7 @@ from .rigid_body import M, N_MOTION
 
 SLOTS = 2
 CONFORMAL_FLOOR = 0.1  # smallest lateral curvature sum over the rolling one (see _wheel)
-SLOT_FADE_WIDTH = 0.5e-3  # [m] lateral range over which a contact point fades in or out (5 grid steps)
+SLOT_FADE_WIDTH = 0.05e-3  # [m] lateral range over which a contact point fades in or out (half a grid step)
 POINTS = 2 * SLOTS
 Q = columns(name for name, _, _ in CONTACT_QUANTITIES)
 PARAMETERS = (
