@@ -32,6 +32,7 @@ import xarray as xr  # noqa: E402
 from matplotlib.patches import Ellipse  # noqa: E402
 
 from .analysis.limits import nadal_limit  # noqa: E402
+from .results import is_multibody  # noqa: E402
 from .analysis.safety import SETTINGS as SAFETY_SETTINGS  # noqa: E402
 from .analysis.safety import flange_contact_angle  # noqa: E402
 from .plots import (  # noqa: E402
@@ -66,12 +67,6 @@ MARKERS = 120  # at most this many markers per contact point and wheel: the line
 class FigureError(ValueError):
     """Results a figure cannot draw: the message names the variable, attribute or argument, its
     value and what is allowed."""
-
-
-def is_multibody(ds: xr.Dataset) -> bool:
-    """True for results of the multibody model: ``attrs["model"]`` is ``"multibody"`` or starts
-    with ``"multibody,"`` (the model, then its drive train and creep law)."""
-    return str(ds.attrs.get("model", "")).split(",")[0].strip() == "multibody"
 
 
 # --- what every figure here shares -------------------------------------------------------------

@@ -222,6 +222,12 @@ class StreamingWriter:
         return self.path
 
 
+def is_multibody(ds: xr.Dataset) -> bool:
+    """True for results of the multibody model: ``attrs["model"]`` starts with "multibody" (the
+    model, then its description, drive train and creep law)."""
+    return str(ds.attrs.get("model", "")).startswith("multibody")
+
+
 def open_results(path: str | Path) -> xr.Dataset:
     """Open a results file written by :func:`write_netcdf` (loaded into memory)."""
     with xr.open_dataset(path, engine="h5netcdf") as dataset:

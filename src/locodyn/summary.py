@@ -5,9 +5,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-
-def is_multibody(ds: xr.Dataset) -> bool:
-    return str(ds.attrs.get("model", "")).startswith("multibody")
+from .results import is_multibody
 
 
 def _run_figures(ds: xr.Dataset) -> dict:

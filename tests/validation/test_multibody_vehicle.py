@@ -209,3 +209,16 @@ def test_a_start_the_vehicle_cannot_settle_into_is_refused(tmp_path, builtin_sce
     assert "start: the vehicle does not settle at start.speed = 16.7 m/s" in result.stderr
     assert "Traceback" not in result.stderr
     assert not out.exists()
+
+
+def test_locodyn_plot_draws_the_multibody_figures_of_a_real_run(tmp_path, manchester_irregular):
+    """A results file of a real multibody run (its model attribute names the model with its
+    description) gets the multibody figures from locodyn plot, the paper's Figs 11 and 13 among
+    them."""
+    from locodyn.results import is_multibody, write_netcdf
+    assert is_multibody(manchester_irregular)
+    path = write_netcdf(manchester_irregular, tmp_path / "run.nc")
+    result = _cli("plot", str(path), "--out", str(tmp_path / "figures"))
+    assert result.returncode == 0, result.stderr[-2000:]
+    for name in ("wheelset_lateral_displacement.png", "lateral_forces.png", "contact_position.png"):
+        assert (tmp_path / "figures" / name).stat().st_size > 10_000
