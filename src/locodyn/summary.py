@@ -101,12 +101,17 @@ def _extreme(ds: xr.Dataset, name: str, which) -> float:
     return float(which(0.0, float(values.max() if which is max else values.min())))
 
 
+def _factor(value: float) -> str:
+    """A real-time factor as a reader takes it in: whole numbers from 10 up, two digits below."""
+    return f"{value:.0f}" if value >= 10 else f"{value:.2g}"
+
+
 def _closing_lines(s: dict) -> list[str]:
     lines = []
     if s["envelope_violations"]:
         lines.append("SAFE ENVELOPE LEFT    " + "\n                      ".join(s["envelope_violations"]))
     lines.append(
-        f"wall time             {s['wall_time']:8.2f} s  (real-time factor {s['real_time_factor']:.2g}; "
+        f"wall time             {s['wall_time']:8.2f} s  (real-time factor {_factor(s['real_time_factor'])}; "
         f"set-up and compile {s['compile_time']:.1f} s apart)"
     )
     return lines
