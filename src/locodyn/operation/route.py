@@ -35,7 +35,6 @@ from __future__ import annotations
 
 import csv
 import math
-import re
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -47,6 +46,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from ..tomlfile import read_toml
 from ..track import alignment as al
 from ..track.errors import TrackError
+from ..track.files import header_columns
 from ..track.lookup import pack_track
 from ..track.schema import Element, TrackDescription
 from ..validation import error_lines, suggestion
@@ -285,7 +285,6 @@ RADIUS_UNITS = {"m": 1.0, "km": 1e3}
 CURVATURE_UNITS = {"1/m": 1.0, "1/km": 1e-3}
 COLUMNS = {"distance": DISTANCE_UNITS, "grade": GRADE_UNITS, "radius": RADIUS_UNITS,
            "curvature": CURVATURE_UNITS, "speed_limit": SPEED_UNITS}
-_HEADER = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*\[\s*([^\]]*?)\s*\]\s*$")
 
 
 def read_route_csv(path) -> tuple[al.Alignment, list]:
@@ -363,25 +362,8 @@ def read_route_csv(path) -> tuple[al.Alignment, list]:
 
 
 def _header(cells, where):
-    columns = []
-    for index, cell in enumerate(cells):
-        match = _HEADER.match(cell)
-        if not match:
-            raise RouteError(f"{where}: header column {index + 1} = {cell.strip()!r}: write it as "
-                             "'name [unit]', e.g. 'grade [permille]'")
-        name, unit = match.group(1), match.group(2)
-        if name not in COLUMNS:
-            raise RouteError(f"{where}: unknown column {name!r}{suggestion(name, COLUMNS)} "
-                             f"(allowed: {', '.join(COLUMNS)})")
-        if unit not in COLUMNS[name]:
-            raise RouteError(f"{where}: column '{name}' has unknown unit {unit!r} (allowed: "
-                             f"{', '.join(COLUMNS[name])})")
-        if name in (n for n, _ in columns):
-            raise RouteError(f"{where}: column '{name}' appears twice")
-        columns.append((name, unit))
+    columns = header_columns(cells, where, COLUMNS, "grade [permille]", RouteError)
     names = [n for n, _ in columns]
-    if "distance" not in names:
-        raise RouteError(f"{where}: missing column 'distance'")
     if "radius" in names and "curvature" in names:
         raise RouteError(f"{where}: give the curvature as 'radius' or as 'curvature', not both")
     return columns

@@ -41,30 +41,37 @@ COLUMN_UNITS = {
 _HEADER = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*\[\s*([^\]]*?)\s*\]\s*$")
 
 
-def _header(cells, where):
+def header_columns(cells, where, units: dict, example: str, error=TrackError) -> list[tuple[str, str]]:
+    """(name, unit) of each cell of a CSV header written as 'name [unit]': the names those of
+    ``units`` (name -> its units), each once, 'distance' among them; ``error`` (a ValueError
+    subclass) names ``where``, the cell and what is allowed."""
     columns = []
     for index, cell in enumerate(cells):
         match = _HEADER.match(cell)
         if not match:
             hint = " (columns are separated by commas)" if ";" in cell or "\t" in cell else ""
-            raise TrackError(f"{where}: header column {index + 1} = {cell.strip()!r}: write it as "
-                             f"'name [unit]', e.g. 'vertical [mm]'{hint}")
+            raise error(f"{where}: header column {index + 1} = {cell.strip()!r}: write it as "
+                        f"'name [unit]', e.g. '{example}'{hint}")
         name, unit = match.group(1), match.group(2)
-        if name not in COLUMN_UNITS:
-            close = difflib.get_close_matches(name, list(COLUMN_UNITS), n=1)
+        if name not in units:
+            close = difflib.get_close_matches(name, list(units), n=1)
             hint = f"; did you mean '{close[0]}'?" if close else ""
-            raise TrackError(f"{where}: unknown column {name!r}{hint} (allowed: "
-                             f"{', '.join(COLUMN_UNITS)})")
-        if unit not in COLUMN_UNITS[name]:
-            raise TrackError(f"{where}: column '{name}' has unknown unit {unit!r} (allowed: "
-                             f"{', '.join(COLUMN_UNITS[name])})")
+            raise error(f"{where}: unknown column {name!r}{hint} (allowed: {', '.join(units)})")
+        if unit not in units[name]:
+            raise error(f"{where}: column '{name}' has unknown unit {unit!r} (allowed: "
+                        f"{', '.join(units[name])})")
         if name in (c for c, _ in columns):
-            raise TrackError(f"{where}: column '{name}' appears twice")
+            raise error(f"{where}: column '{name}' appears twice")
         columns.append((name, unit))
     names = [c for c, _ in columns]
     if "distance" not in names:
-        raise TrackError(f"{where}: missing column 'distance' (the header names "
-                         f"{', '.join(names)})")
+        raise error(f"{where}: missing column 'distance' (the header names {', '.join(names)})")
+    return columns
+
+
+def _header(cells, where):
+    columns = header_columns(cells, where, COLUMN_UNITS, "vertical [mm]")
+    names = [c for c, _ in columns]
     if not any(c in names for c in COMPONENTS):
         raise TrackError(f"{where}: no irregularity column; give at least one of "
                          f"{', '.join(COMPONENTS)}")
