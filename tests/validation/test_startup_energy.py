@@ -26,7 +26,7 @@ def test_energy_balance_closes_within_half_a_percent(startup_results, energy_sin
     line = ds.line_energy.values
     sinks = sum(ds[name].values for name in energy_sinks)
     residual = np.abs(line - sinks).max() / line[-1]
-    record_property("energy_balance_residual", residual)
+    record_property("energy_balance_residual", float(residual))
     assert line[-1] > 1e8  # [J] the 100 s start-up takes ~200 MJ
     assert residual < 5e-3, f"energy balance residual {residual:.2e} of the line energy"
 
@@ -37,7 +37,7 @@ def test_energy_balance_of_the_wet_heavy_start(heavy_wet_results, energy_sinks, 
     ds = heavy_wet_results
     line = ds.line_energy.values
     residual = np.abs(line - sum(ds[name].values for name in energy_sinks)).max() / line[-1]
-    record_property("wet_energy_balance_residual", residual)
+    record_property("wet_energy_balance_residual", float(residual))
     assert ds.slip_loss.values[-1] > 0.01 * line[-1]
     assert ds.potential_energy.values[-1] > 0.01 * line[-1]
     assert residual < 5e-3, f"energy balance residual {residual:.2e} of the line energy"

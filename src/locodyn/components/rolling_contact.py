@@ -21,7 +21,6 @@ PARAMETERS = (
     Parameter("c22", "1", "Kalker coefficient C22 at a/b"),
     Parameter("c23", "1", "Kalker coefficient C23 at a/b"),
     Parameter("shear_modulus", "Pa", "combined shear modulus of wheel and rail"),
-    Parameter("poisson_ratio", "1", "Poisson's ratio"),
     Parameter("relaxation_factor", "1", "relaxation length over √(ab)"),
     Parameter("damping_time", "s", "Kelvin-Voigt time of the tangential deformation"),
     Parameter("static_friction", "1", "friction coefficient μ0 (Polach 2005: at zero slip)"),
@@ -81,7 +80,8 @@ def macro_slip(t, y, dydt, s, p, l, x, d):
         falling = in_macro_slip(
             y[x[i]], s[l[i, L.slip_velocity]], s[l[i, L.vehicle_speed]], s[l[i, L.normal_force]],
             s[l[i, L.semi_axis_a]], s[l[i, L.semi_axis_b]], p[i, P.shear_modulus],
-            p[i, P.poisson_ratio], p[i, P.static_friction], int(p[i, P.creep_law]), settings,
+            p[i, P.c11], p[i, P.c22], p[i, P.c23], p[i, P.static_friction], int(p[i, P.creep_law]),
+            settings,
         )
         s[l[i, L.macro_slip]] = 1.0 if falling else 0.0
 

@@ -111,7 +111,7 @@ def steady_creep_force(
 
 @njit(cache=True)
 def in_macro_slip(creepage, slip_velocity, vehicle_speed, normal_force, a, b, shear_modulus,
-                  poisson_ratio, static_friction, law_id, settings):
+                  c11, c22, c23, static_friction, law_id, settings):
     """Whether a contact is in macro-slip: past its adhesion maximum, or beyond full slip.
 
     A law with falling friction (Polach 2005) has an adhesion maximum: macro-slip when the force
@@ -120,31 +120,33 @@ def in_macro_slip(creepage, slip_velocity, vehicle_speed, normal_force, a, b, sh
     all): macro-slip beyond full slip, |ξ| k0 ≥ 3 μ N, k0 the law's own creep stiffness at zero
     creepage, i.e. the creepage at which the adhesion area vanishes in the saturation of the
     linear theory (Vermeulen & Johnson 1964). A contact sticking at standstill holds a small
-    deformation and is in neither. Units as in :func:`longitudinal_contact`.
+    deformation and is in neither. Units and Kalker coefficients as in :func:`longitudinal_contact`
+    (given, as a/b does not change with the load: the output of every sample evaluates this).
     """
     if creepage == 0.0 or a <= 0.0 or b <= 0.0 or normal_force <= 0.0:
         return False
     if law_id == POLACH_2005:
         return _past_maximum(creepage, slip_velocity, vehicle_speed, normal_force, a, b, shear_modulus,
-                             poisson_ratio, static_friction, law_id, settings)
+                             c11, c22, c23, static_friction, law_id, settings)
     small = 1e-9
-    stiffness = abs(creep_forces_kernel(law_id, a, b, normal_force, small, 0.0, 0.0, static_friction,
-                                        shear_modulus, poisson_ratio, 0.0, settings)[0]) / small
+    stiffness = abs(creep_forces_with_coefficients(law_id, a, b, normal_force, small, 0.0, 0.0,
+                                                   static_friction, shear_modulus, c11, c22, c23, 0.0,
+                                                   settings)[0]) / small
     friction = contact_friction(law_id, static_friction, slip_velocity, settings)
     return abs(creepage) * stiffness >= 3.0 * friction * normal_force
 
 
 @njit(cache=True)
 def _past_maximum(creepage, slip_velocity, vehicle_speed, normal_force, a, b, shear_modulus,
-                  poisson_ratio, static_friction, law_id, settings):
+                  c11, c22, c23, static_friction, law_id, settings):
     rolling_speed = 0.5 * (abs(vehicle_speed + slip_velocity) + abs(vehicle_speed))
     here = 0.0
     further = 0.0
     for k in range(2):
         xi = creepage * (1.0 + 1e-4 * k)
-        fx, _, _ = creep_forces_kernel(
+        fx, _, _ = creep_forces_with_coefficients(
             law_id, a, b, normal_force, xi, 0.0, 0.0, static_friction, shear_modulus,
-            poisson_ratio, -xi * rolling_speed, settings,
+            c11, c22, c23, -xi * rolling_speed, settings,
         )
         if k == 0:
             here = abs(fx)

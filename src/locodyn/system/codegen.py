@@ -20,6 +20,7 @@ The functions (all taking ``u``, the userdata tuple of :func:`userdata`):
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import importlib.util
 import inspect
@@ -128,6 +129,18 @@ def _schedule_lines(schedule, chosen=None) -> list[str]:
     return lines
 
 
+@functools.lru_cache(maxsize=None)
+def _fingerprint(kernel) -> str:
+    """A kernel's qualified name and a hash of its source, so that an edited kernel gives a new
+    module; kept per process, as reading the source costs more than a short run's set-up."""
+    py = getattr(kernel, "py_func", kernel)
+    try:
+        text = inspect.getsource(py)
+    except (OSError, TypeError):
+        text = repr(py)
+    return f"{py.__module__}.{py.__qualname__} {hashlib.sha256(text.encode()).hexdigest()[:12]}"
+
+
 def source(system) -> tuple[str, dict]:
     """The module's source and the kernels it needs injected, by global name."""
     from .assembler import HEADER, LOOP_HEADER
@@ -138,17 +151,10 @@ def source(system) -> tuple[str, dict]:
         kernels[_kernel_name(step.kind, step.stage)] = step.stage.kernel
     for k in system.event_kinds:
         kernels[f"_k{k}_events"] = system.kinds[k].event_kernel
-    stamp = []
-    for name, kernel in sorted(kernels.items()):
-        py = getattr(kernel, "py_func", kernel)
-        try:
-            text = inspect.getsource(py)
-        except (OSError, TypeError):
-            text = repr(py)
-        stamp.append(f"# {name} = {py.__module__}.{py.__qualname__} "
-                     f"{hashlib.sha256(text.encode()).hexdigest()[:12]}")
+    stamp = [f"# {name} = {_fingerprint(kernel)}" for name, kernel in sorted(kernels.items())]
     steps = flatten(system.schedule)
     evaluated = _kinds_of(steps)
+    tables = ", ".join(f"p{k}, l{k}, x{k}, d{k}" for k in evaluated)
     reads = {k: system.kinds[k].event_reads for k in system.event_kinds}
     chosen = _ancestors(system, reads)
     event_steps = [s for s in steps if id(s) in chosen]
@@ -182,12 +188,19 @@ def source(system) -> tuple[str, dict]:
         "",
         "",
         "@njit(cache=True)",
-        "def _evaluate(t, y, dydt, F, I, full, skip_linear):",
-        f"    S = F[:I[{h['signals']}]]",
-        *_unpack(evaluated),
+        f"def _evaluate_in(t, y, dydt, I, full, skip_linear, S, {tables}):",
+        "    # the tables come in as views: slicing them costs about as much as the physics, so",
+        "    # the callers that evaluate many times (sample, jacobian) slice them once",
         "    for s in range(I[0]):",
         "        S[s] = 0.0",
         *_schedule_lines(system.schedule),
+        "",
+        "",
+        "@njit(cache=True)",
+        "def _evaluate(t, y, dydt, F, I, full, skip_linear):",
+        f"    S = F[:I[{h['signals']}]]",
+        *_unpack(evaluated),
+        f"    _evaluate_in(t, y, dydt, I, full, skip_linear, S, {tables})",
         "",
         "",
         "@njit(cache=True)",
@@ -228,8 +241,10 @@ def source(system) -> tuple[str, dict]:
         f"    rates = F[I[{h['workspace']}]:I[{h['workspace']}] + n]",
         f"    o = I[{h['outputs']}]",
         f"    columns = I[{h['output_columns']}]",
+        f"    S = F[:I[{h['signals']}]]",
+        *_unpack(evaluated),
         "    for i in range(times.shape[0]):",
-        "        _evaluate(times[i], states[i], rates, F, I, True, False)",
+        f"        _evaluate_in(times[i], states[i], rates, I, True, False, S, {tables})",
         "        for c in range(columns):",
         "            if I[o + c] == 0:",
         "                out[first + i, c] = F[I[o + columns + c]]",
@@ -253,7 +268,9 @@ def source(system) -> tuple[str, dict]:
         "        shifted[j] = y[j]",
         "        for i in range(n):",
         "            J[i, j] = 0.0",
-        "    _evaluate(t, y, base, F, I, False, skip)",
+        f"    S = F[:I[{h['signals']}]]",
+        *_unpack(evaluated),
+        f"    _evaluate_in(t, y, base, I, False, skip, S, {tables})",
         "    colours = JI[1]",
         "    cptr = JI[2:3 + colours]",
         "    ncols = JI[3 + colours]",
@@ -266,7 +283,7 @@ def source(system) -> tuple[str, dict]:
         f"            h = {FD_STEP!r} * max(abs(y[j]), JF[j])",
         "            steps[j] = h",
         "            shifted[j] = y[j] + h",
-        "        _evaluate(t, shifted, perturbed, F, I, False, skip)",
+        f"        _evaluate_in(t, shifted, perturbed, I, False, skip, S, {tables})",
         "        for q in range(cptr[c], cptr[c + 1]):",
         "            j = cols[q]",
         "            for r in range(rptr[j], rptr[j + 1]):",

@@ -376,7 +376,6 @@ def build_longitudinal(vehicle: Vehicle, operation: Operation) -> SystemBuilder:
                 "reference_load": reference.normal_force, "reference_a": reference.a,
                 "reference_b": reference.b, "c11": reference.c11, "c22": reference.c22,
                 "c23": reference.c23, "shear_modulus": reference.shear_modulus,
-                "poisson_ratio": reference.poisson_ratio,
                 "relaxation_factor": relaxation_length_factor(reference.c11, reference.poisson_ratio),
                 "damping_time": vehicle["contact.tangential_damping_time"],
                 "static_friction": operation.static_friction, "creep_law": operation.creep_law,
