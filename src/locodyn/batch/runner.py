@@ -23,6 +23,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
+import dask
 import numpy as np
 import xarray as xr
 from distributed import WorkerPlugin
@@ -200,8 +201,11 @@ def _connect(workers, scheduler, worker_timeout: float = WORKER_TIMEOUT):
     count = (os.cpu_count() or 1) if workers is None else workers
     if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= MAX_LOCAL_WORKERS:
         raise StudyError(f"--workers {workers!r}: give a whole number of worker processes, 1…{MAX_LOCAL_WORKERS}")
-    cluster = LocalCluster(n_workers=count, threads_per_worker=1, processes=True, host="127.0.0.1",
-                           dashboard_address=None, silence_logs=logging.ERROR)
+    # the workers' statistical profiler samples the running case every 10 ms and slows a
+    # start-up's integration by a third; without a dashboard nobody reads its profiles
+    with dask.config.set({"distributed.worker.profile.enabled": False}):
+        cluster = LocalCluster(n_workers=count, threads_per_worker=1, processes=True, host="127.0.0.1",
+                               dashboard_address=None, silence_logs=logging.ERROR)
     try:
         with Client(cluster, set_as_default=False) as client:
             client.register_plugin(_LeaveInterruptToTheClient(), name="locodyn-interrupt")

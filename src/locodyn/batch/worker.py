@@ -14,6 +14,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import dask
 import numpy as np
 import xarray as xr
 
@@ -84,7 +85,10 @@ def run_case(task: CaseTask) -> CaseRow:
             ds = run(task.scenario)
             ds.attrs["study_hash"] = task.study_hash
             ds.attrs["case"] = task.number
-            write_netcdf(ds, path)
+            # inside a worker xarray would guard the write with a cluster-wide lock, a round trip
+            # to the scheduler per write call (0.8 s a file); only this task writes this file
+            with dask.config.set(scheduler="synchronous"):
+                write_netcdf(ds, path)
         except Exception as exc:  # noqa: BLE001 - any failure of one case is that case's result
             return CaseRow(task.number, "failed", f"{type(exc).__name__}: {exc}", True, math.nan,
                            {call.name: math.nan for call in task.metrics},
