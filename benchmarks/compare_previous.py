@@ -10,7 +10,9 @@ run, a warm-up run first in each, so compiling is not timed) and prints, per sce
   value;
 - currents, motor torques, creep forces and gear-mesh torque: the largest difference away from
   the events (50 ms either side) and overall;
-- the real-time factor of each pair of runs and the ratio current/previous, pair by pair.
+- the real-time factor of each pair of runs and the ratio current/previous, pair by pair;
+- speed and distance of the current code at a tenfold tighter rtol against its own run: the
+  integration error, the yardstick for the differences.
 
 Usage: python benchmarks/compare_previous.py [--revision REV] [--pairs N] [--scenarios A,B]
 """
@@ -41,6 +43,12 @@ def _recording(self):
 _controller.Controller.__post_init__ = _recording
 
 name, target = sys.argv[1], sys.argv[2]
+if len(sys.argv) > 3:                # a tighter tolerance: rtol divided by argv[3]
+    import tomllib
+    from locodyn.scenario import builtin_scenarios, parse_scenario
+    data = tomllib.loads(builtin_scenarios()[name].read_text(encoding="utf-8"))
+    data.setdefault("solver", {})["rtol"] = parse_scenario(data).solver.rtol / float(sys.argv[3])
+    name = data
 locodyn.run(name)                    # warm-up: compile or load the cache
 made.clear()
 ds = locodyn.run(name)
@@ -71,9 +79,10 @@ def install(revision: str, folder: Path) -> Path:
     return python
 
 
-def run(python: str, scenario: str, target: Path, cache: Path) -> dict:
+def run(python: str, scenario: str, target: Path, cache: Path, tighter: float | None = None) -> dict:
     env = dict(os.environ, NUMBA_CACHE_DIR=str(cache))
-    out = subprocess.run([python, "-c", HARNESS, scenario, str(target)], check=True,
+    extra = [] if tighter is None else [str(tighter)]
+    out = subprocess.run([python, "-c", HARNESS, scenario, str(target), *extra], check=True,
                          capture_output=True, text=True, env=env, cwd=target.parent)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
@@ -126,6 +135,18 @@ def main() -> None:
                             saved[label] = {k: data[k] for k in data.files}
             for line in compare(saved["previous"], saved["current"]):
                 print(line)
+            # the yardstick for the differences: the current code against itself at rtol / 10
+            target = folder / f"tight-{scenario}.npz"
+            run(str(current_python), scenario, target, folder / "cache-current", tighter=10.0)
+            with np.load(target) as data:
+                tight = {k: data[k] for k in data.files}
+            for name in ("speed", "distance"):
+                if tight[name].shape != saved["current"][name].shape:
+                    continue
+                error = np.abs(tight[name] - saved["current"][name]).max()
+                print(f"  {name} at rtol / 10 against the current run: largest difference {error:.3e} "
+                      f"({error / np.abs(saved['current'][name]).max():.2e} of its largest value), "
+                      f"the integration error the differences above compare with")
             ratios = np.array(factors["current"]) / np.array(factors["previous"])
             print(f"  real-time factor previous: {', '.join(f'{f:.0f}' for f in factors['previous'])}")
             print(f"  real-time factor current:  {', '.join(f'{f:.0f}' for f in factors['current'])}")

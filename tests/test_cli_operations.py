@@ -82,7 +82,7 @@ def test_a_brake_that_cannot_stop_before_the_end_gives_a_run_that_says_so(tmp_pa
     results are written and the summary and `operation_notes` say it overran the end."""
     text = scenario_text(supply="[line.supply]\nsubstations = [0.0, 2500.0, 5000.0]").replace(
         'type = "passenger"', 'type = "passenger"\ngroups = 4\nbrake = { force_ratio = 0.05 }')
-    text = text.replace("output_interval = 0.5", "output_interval = 0.5\ninitial_speed = 33.0")
+    text = text.replace("output_interval = 0.5", "output_interval = 0.5\nstart = { speed = 33.0 }")
     text = text.replace("limit = 80.0", "limit = 125.0")
     path = tmp_path / "weak.toml"
     path.write_text(text, encoding="utf-8")

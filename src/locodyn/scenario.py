@@ -425,15 +425,17 @@ class DrivetrainOptions(_Section):
 
 
 class Start(_Section):
-    """How a multibody run starts."""
+    """How a run starts."""
 
     speed: Annotated[float, Field(ge=0.0, le=150.0)] = 0.0
-    """Speed at t = 0 [m/s]; the vehicle starts in its equilibrium at that speed."""
+    """Speed at t = 0 [m/s] of locomotive and train: the longitudinal model starts rolling with the
+    controller off; the multibody vehicle starts in its equilibrium at that speed."""
     hold_speed: bool = False
-    """Keep the speed constant (a test run at a set speed): the force that takes is reported."""
+    """Multibody: keep the speed constant (a test run at a set speed); the force that takes is
+    reported."""
     position: Annotated[float, Field(ge=0.0)] | None = None
-    """Arc length of the carbody's centre on the track at t = 0 [m]; default the vehicle's front
-    half length plus 5 m past the track's start."""
+    """Multibody: arc length of the carbody's centre on the track at t = 0 [m]; default the
+    vehicle's front half length plus 5 m past the track's start."""
 
 
 class Scenario(_Section):
@@ -460,15 +462,13 @@ class Scenario(_Section):
     track: TrackDescription | None = None
     """The track of a multibody run: alignment and irregularities (locodyn.track)."""
     start: Start = Start()
-    """Initial speed and position of a multibody run."""
+    """Initial speed (and, multibody, position and a held speed) of the run."""
     output_variables: list[str] = []
     """Result variables to keep (default: all); unknown names are refused."""
     protection: Protection = Protection()
     solver: Solver = Solver()
     description: str = ""
     """What the scenario shows, in a sentence (kept in the results' attributes)."""
-    initial_speed: Annotated[float, Field(ge=0.0, le=100.0)] = 0.0
-    """[m/s] speed of locomotive and train at the start (rolling, controller off)."""
     route: RouteDescription | None = None
     """The line run over: alignment (grade, curvature), speed limits, timetable stops."""
     brake: Brake = Brake()
@@ -526,10 +526,9 @@ class Scenario(_Section):
         if self.model == "multibody":
             self._check_multibody(vehicle)
         else:
-            for key, unset in (("track", None), ("start", Start())):
-                if getattr(self, key) != unset:
-                    raise ValueError(f"'{key}': only for model = \"multibody\" (the longitudinal "
-                                     f"model runs on straight track at train.grade)")
+            if self.track is not None:
+                raise ValueError("'track': only for model = \"multibody\" (the longitudinal "
+                                 "model runs on straight track at train.grade, or on a [route])")
         self._vehicle = vehicle
         self._folder = None if folder is None else str(folder)
         self._check_operation(vehicle, folder)
@@ -546,7 +545,7 @@ class Scenario(_Section):
         brakes, a driver, a line supply and an initial speed are the longitudinal model's."""
         if self.model == "multibody":
             used = [key for key, on in (
-                ("route", self.route is not None), ("initial_speed", self.initial_speed > 0.0),
+                ("route", self.route is not None),
                 ("line.supply", self.line.supply is not None),
                 ("program.mode", isinstance(self.program, DriverProgram)),
                 ("program.brake", self.braking()), ("train.type", self.train.type != "mixed"),
@@ -555,6 +554,11 @@ class Scenario(_Section):
                 raise ValueError(f"'{used[0]}': only for model = \"longitudinal\" (a multibody run "
                                  f"starts at start.speed on its [track], without brake or driver)")
             return
+        for key, on in (("start.hold_speed", self.start.hold_speed),
+                        ("start.position", self.start.position is not None)):
+            if on:
+                raise ValueError(f"'{key}': only for model = \"multibody\" (the longitudinal model "
+                                 f"starts at start.speed at the route's start or at distance 0)")
         if self.route is not None:
             try:
                 self._route = load_route(self.route, folder)
@@ -574,10 +578,10 @@ class Scenario(_Section):
             raise ValueError(f"vehicle '{vehicle.name}' has no [brake] section, so its own brake "
                              "cannot be applied; add one to the description or set "
                              "brake.locomotive = false")
-        if self.route is not None and self.initial_speed > 0.0:
+        if self.route is not None and self.start.speed > 0.0:
             start = self._route.limit_at(self._route.start)
-            if self.initial_speed > start + 1e-9:
-                raise ValueError(f"'initial_speed' = {self.initial_speed} m/s: above the route's limit "
+            if self.start.speed > start + 1e-9:
+                raise ValueError(f"'start.speed' = {self.start.speed} m/s: above the route's limit "
                                  f"at its start, {start:.4g} m/s")
 
     def route_description(self) -> Route | None:

@@ -241,7 +241,7 @@ def operation(scenario: Scenario) -> Operation | None:
         overcurrent_trip=scenario.protection.overcurrent_trip,
         drive=drive,
         slip_protection=scenario.protection.slip_relay != "off",
-        initial_speed=scenario.initial_speed,
+        initial_speed=scenario.start.speed,
         brakes=brakes,
         brake_entries=scenario.program.brake_entries(),
         route=scenario.route_description(),
@@ -323,7 +323,7 @@ def initial_state(scenario: Scenario, system: System, compiled: Compiled, data) 
     its steady state at the start speed (bodies settled on their springs, wheels rolling)."""
     if scenario.model != "multibody":
         y = np.zeros(system.state_count)
-        rolling_start(system, scenario.initial_speed, y)
+        rolling_start(system, scenario.start.speed, y)
         return y
     y0, unknowns, equations, scales, rate_scales = steady_state_problem(system, track_run(scenario))
     rails = rail_irregularities(system)

@@ -49,7 +49,7 @@ BALANCE_TOLERANCE = 1e-4  # the accumulators are integrated to rtol 1e-6 with 10
 
 def duty_run(mass, kind, start_kmh):
     return locodyn.run({
-        "duration": 600.0, "output_interval": 1.0, "initial_speed": start_kmh * KMH,
+        "duration": 600.0, "output_interval": 1.0, "start": {"speed": start_kmh * KMH},
         "train": {"mass": mass, "type": kind},
         "program": {"mode": "automatic", "current_limit": 480.0, "final_position": 43,
                     "field_weakening": 6},
@@ -123,7 +123,7 @@ def disc_stop():
     """A 400 t train with disc pads (constant friction) and no running resistance anywhere,
     braked from 100 km/h by a full service application at 1 s; the locomotive's own brake off."""
     return locodyn.run({
-        **FAST, "duration": 60.0, "initial_speed": 100.0 * KMH,
+        **FAST, "duration": 60.0, "start": {"speed": 100.0 * KMH},
         "overrides": {"running_resistance.a": 0.0, "running_resistance.b": 0.0,
                       "running_resistance.c": 0.0},
         "train": {"mass": 4.0e5, "type": "mixed", "running_resistance": {"a": 0.0, "b": 0.0, "c": 0.0},
@@ -231,7 +231,7 @@ def test_coasting_decelerates_by_the_resistance_and_closes(energy_sinks):
     work with the contacts', gears' and couplers' small losses accounts for the kinetic energy
     lost, to the accumulators' tolerance."""
     v0 = 80.0 * KMH
-    ds = locodyn.run({**FAST, "duration": 30.0, "initial_speed": v0, "train": {"mass": 4.0e5},
+    ds = locodyn.run({**FAST, "duration": 30.0, "start": {"speed": v0}, "train": {"mass": 4.0e5},
                       "program": {"mode": "table", "positions": [[0.0, 0]]}})
     assert balance_residual(ds, energy_sinks) < BALANCE_TOLERANCE
     drop = float(ds.speed[0] - ds.speed[-1])
