@@ -234,13 +234,17 @@ def dynamics(t, y, dydt, s, p, l, x, d):
 
 @njit(cache=True)
 def accelerometer(t, y, dydt, s, p, l, x, d):
-    """What an accelerometer on the body reads (F/m in body axes) less 1 g vertically."""
+    """What an accelerometer on the body reads (F/m in body axes) less 1 g vertically; F every
+    force but gravity, the force holding a reference body's speed included (it acts along the
+    frame's x: :func:`_dynamics`)."""
     for i in range(p.shape[0]):
         o = x[i]
         f = l[i, L.force]
         mass = p[i, P.mass]
         r = rotation(y[o + 3], y[o + 4], y[o + 5])
         fx, fy, fz = s[f] / mass, s[f + 1] / mass, s[f + 2] / mass
+        if p[i, P.reference] > 0.5 and p[i, P.hold_speed] > 0.5:
+            fx += s[l[i, L.holding_force]] / mass
         a = l[i, L.acceleration]
         s[a] = r[0] * fx + r[3] * fy + r[6] * fz
         s[a + 1] = r[1] * fx + r[4] * fy + r[7] * fz
@@ -275,7 +279,8 @@ KIND = Kind(
         Stage("dynamics", dynamics, reads=("force", "moment", "spin", "motion", "reference_acceleration"),
               rows=_follower,
               writes=("holding_force", "holding_work")),
-        Stage("accelerometer", accelerometer, reads=("force",), writes=("acceleration",), role="output"),
+        Stage("accelerometer", accelerometer, reads=("force", "holding_force"), writes=("acceleration",),
+              role="output"),
     ),
     outputs=(
         Output("body_displacement", "position", "m", "displacement of the centre of gravity "
