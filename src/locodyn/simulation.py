@@ -480,7 +480,7 @@ def _outputs(simulation: Simulation) -> list:
     """The result variables kept (the scenario's output_variables, default all)."""
     outputs = simulation.system.outputs
     if simulation.scenario.output_variables:
-        outputs = [o for o in outputs if o.name in simulation.scenario.output_variables]
+        outputs = [o for o in outputs if o.variable in simulation.scenario.output_variables]
     return outputs
 
 

@@ -70,3 +70,9 @@ def test_model_copy_is_checked_and_reaches_the_vehicle():
     assert worn.vehicle_description().per_instance("wheelset.radius")[2] == 0.6
     with pytest.raises(ValueError, match="'duration' = -1"):
         scenario.model_copy(update={"duration": -1.0})
+
+
+def test_output_variables_keep_only_the_named_results():
+    """A scenario's output_variables select the result variables (the static ones stay)."""
+    ds = locodyn.run({**SHORT, "output_variables": ["speed", "armature_current"]})
+    assert set(ds.data_vars) == {"speed", "armature_current", "wheel_radius"}
