@@ -492,8 +492,16 @@ def _static_variables(simulation: Simulation) -> dict:
         radii = [float(vehicle.schema.bodies[n].radius.value) for n in vehicle.wheelsets()]
     else:
         radii = vehicle.per_instance("wheelset.radius")
-    return {"wheel_radius": xr.Variable(("wheelset",), np.asarray(radii, float),
-                                        attrs={"units": "m", "long_name": "nominal rolling radius"})}
+    static = {"wheel_radius": xr.Variable(("wheelset",), np.asarray(radii, float),
+                                          attrs={"units": "m", "long_name": "nominal rolling radius"})}
+    points = vehicle.floor_points() if scenario.model == "multibody" else {}
+    if points and any(o.variable == "floor_acceleration" for o in _outputs(simulation)):
+        static["floor_point_position"] = xr.DataArray(
+            np.asarray(list(points.values()), float), dims=("floor_point", "axis"),
+            coords={"floor_point": list(points), "axis": ["x", "y", "z"]},
+            attrs={"units": "m", "long_name": "position of the floor point relative to the "
+                   "carbody's centre of gravity, carbody axes"})
+    return static
 
 
 def _envelope(ds, simulation: Simulation, message: str) -> dict:

@@ -80,6 +80,9 @@ PORTS = (
     Port("moment", "N m", "sum", "moments about the centre of gravity, frame coordinates", count=3),
     Port("acceleration", "m/s2", "out", "acceleration an accelerometer at the centre of gravity "
          "measures in body axes, less 1 g vertically", count=3),
+    Port("angular_acceleration", "rad/s2", "out", "absolute angular acceleration ω̇ + q̈ in frame "
+         "coordinates, as the Euler equations take it (a wheelset's spin acceleration excluded)",
+         count=3),
     Port("holding_force", "N", "out", "force holding the reference body's speed (hold_speed)"),
     Port("holding_work", "W", "add", "power of the holding force", optional=True),
     Port("kinetic_energy", "J", "add", "kinetic energy (a wheelset's spin excluded)", optional=True),
@@ -213,6 +216,11 @@ def _dynamics(i, y, dydt, s, p, l, x, speed_rate_ref):
     else:
         dydt[o + 4] = 0.0
         dydt[o + 10] = 0.0
+        ry = 0.0
+    a = l[i, L.angular_acceleration]
+    s[a] = rx + speed_rate * w1x
+    s[a + 1] = ry + speed_rate * w1y + a2y
+    s[a + 2] = rz + speed_rate * w1z + a2z
     return speed_rate
 
 
@@ -275,10 +283,10 @@ KIND = Kind(
               writes=("motion", "track", "position", "orientation", "kinetic_energy", "potential_energy")),
         Stage("reference_dynamics", reference_dynamics, reads=("force", "moment", "spin", "motion"),
               rows=_reference,
-              writes=("frame_acceleration", "holding_force", "holding_work")),
+              writes=("frame_acceleration", "holding_force", "holding_work", "angular_acceleration")),
         Stage("dynamics", dynamics, reads=("force", "moment", "spin", "motion", "reference_acceleration"),
               rows=_follower,
-              writes=("holding_force", "holding_work")),
+              writes=("holding_force", "holding_work", "angular_acceleration")),
         Stage("accelerometer", accelerometer, reads=("force", "holding_force"), writes=("acceleration",),
               role="output"),
     ),

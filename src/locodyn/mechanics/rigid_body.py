@@ -14,6 +14,11 @@ along the frame's axes, absolute angular velocity Ω = ω + q̇ (+ a wheelset's 
 
 so q̈ = I⁻¹ (M − Ω × I Ω) − ω̇. A spinning wheelset's I_y Ω_y gives the gyroscopic moments
 (yaw rate → roll moment and back). Kinetic energy ½ m |v|² + ½ Ωᵀ I Ω, v = V_b e_x + ω × r + ṙ.
+
+A point P fixed to the body at r from the centre of gravity has the acceleration
+a_P = a_G + α × r + Ω × (Ω × r) (α = Ω̇, the body's angular acceleration), so an accelerometer
+there reads the specific force f_P = f_G + α × r + Ω × (Ω × r), f = a − g (rigid-body kinematics,
+e.g. Shabana, Dynamics of Multibody Systems, 4th ed., §2.7).
 """
 
 from numba import njit
@@ -45,3 +50,14 @@ def absolute_velocity(speed, wx, wy, wz, y, z, ydot, zdot):
     """v = V e_x + ω × r + ṙ [m/s] of the centre of gravity, frame coordinates."""
     ux, uy, uz = cross(wx, wy, wz, 0.0, y, z)
     return speed + ux, ydot + uy, zdot + uz
+
+
+@njit(cache=True)
+def point_specific_force(fx, fy, fz, ox, oy, oz, ax, ay, az, rx, ry, rz):
+    """f_P = f_G + α × r + Ω × (Ω × r) [m/s²]: the specific force at a point r [m] from the
+    centre of gravity of a rigid body whose centre of gravity has the specific force f_G [m/s²],
+    angular velocity Ω [rad/s] and angular acceleration α [rad/s²], all in one set of axes."""
+    tx, ty, tz = cross(ax, ay, az, rx, ry, rz)
+    ux, uy, uz = cross(ox, oy, oz, rx, ry, rz)
+    cx, cy, cz = cross(ox, oy, oz, ux, uy, uz)
+    return fx + tx + cx, fy + ty + cy, fz + tz + cz

@@ -5,7 +5,8 @@ their points (``suspension_element``, ``torsion_element``), each wheelset on its
 its profiles' contact table (``wheelset_contact``), the traction circuit with its motors and
 drives from the traction description (the drives' reactions on the motor bodies), or free
 wheelset rotation for an unpowered vehicle; running resistance on the carbody, a trailing train
-on its coupler; the energy balance (DESIGN §4.3–4.5).
+on its coupler; the energy balance (DESIGN §4.3–4.5); an accelerometer (``floor_point``) at each
+of the carbody's floor points.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..components import (
+    floor_point,
     rigid_body,
     running_resistance,
     suspension_element,
@@ -100,6 +102,15 @@ def build_multibody(vehicle: MultibodyVehicle, run: TrackRun) -> SystemBuilder:
         }, coords=coords, data=run.track if is_reference else None,
             shares_data=None, entries=entries, scales=scales)
     reference = bodies[reference_name]
+    for name, offset in vehicle.floor_points().items():
+        # the description's vehicle axes are the carbody's axes at rest (small rotations)
+        sensor = b.add(floor_point.KIND, f"floor point {name}",
+                       {f"point_{axis}": offset[j] for j, axis in enumerate(AXES)},
+                       coords={"floor_point": name})
+        b.connect(sensor, "body_acceleration", *[(reference, "acceleration", j) for j in range(3)])
+        b.connect(sensor, "body_motion", *[(reference, "motion", j) for j in range(rigid_body.N_MOTION)])
+        b.connect(sensor, "body_angular_acceleration",
+                  *[(reference, "angular_acceleration", j) for j in range(3)])
     for name, instance in bodies.items():
         if instance is not reference:
             instance.shares_data = reference

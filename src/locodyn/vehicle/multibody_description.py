@@ -7,6 +7,11 @@ A multibody description (``model = "multibody"``) lists
   [x, y, z] [m] of the centre of gravity in vehicle coordinates (x forward from the vehicle's
   centre, y to the left, z above the rails); a wheelset its nominal rolling ``radius`` [m]; a
   motor the wheelset it ``drives`` (1 = the front one). Exactly one carbody: the reference body.
+  The carbody may list its ``floor_points``: ``NAME = { value = [x, y, z], units = "m", … }`` in
+  vehicle coordinates, where accelerometers on the floor measure the ride (EN 12299: above the
+  bogie centres and at the carbody's centre). A description without them gives no
+  ``floor_acceleration``: the floor's height is the vehicle's own, nothing else in the
+  description tells it, so no points are made up.
 - ``[elements.GROUP]``: ``type`` (a force law of :data:`locodyn.mechanics.suspension.FORCE_LAWS`
   or a torsion law of ``TORSION_LAWS``), ``connects`` = [[body A, body B], …] and for force
   elements ``points`` = one [x, y, z] per pair in vehicle coordinates (where the two bodies are
@@ -27,6 +32,7 @@ from __future__ import annotations
 
 import copy
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Literal
@@ -39,6 +45,15 @@ from ..validation import error_lines, suggestion
 from .description import SECTIONS, Value, Vehicle, VehicleError, canonical_units, load_vehicle, resolve_vehicle
 
 BODY_TYPES = ("carbody", "bogie", "wheelset", "motor")
+MAX_FLOOR_POINTS = 16
+"""Floor points a carbody may carry: EN 12299 measures at three; a test with a few more per car is
+common, dozens would be a description error (and a large results file)."""
+FLOOR_POINT_REACH = 20.0
+"""[m] a floor point lies within this horizontal distance of the carbody's centre of gravity (half
+the 26.4 m of the longest UIC coach, with room to spare)."""
+FLOOR_POINT_HEIGHT = 5.0
+"""[m] and below this height above rail (the kinematic gauge's 4.65 m, with room)."""
+_POINT_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_-]{0,31}")
 ELEMENT_TYPES = FORCE_LAWS + TORSION_LAWS
 AXES = ("x", "y", "z")
 
@@ -86,12 +101,16 @@ class Body(_Strict):
     position: Value
     radius: Value | None = None
     drives: int | None = Field(default=None, ge=1)
+    floor_points: dict[str, Value] | None = None
+    """Accelerometer points on a carbody's floor: name → [x, y, z] [m] in vehicle coordinates."""
 
     @model_validator(mode="after")
     def _check(self):
         quantity(self.mass, "kg", positive=True, what="mass")
         quantity(self.inertia, "kg m^2", "vector", positive=True, what="inertia [roll, pitch, yaw]")
-        quantity(self.position, "m", "vector", what="position [x, y, z]")
+        position = quantity(self.position, "m", "vector", what="position [x, y, z]")
+        if self.floor_points is not None:
+            _check_floor_points(self.type, self.floor_points, position)
         if self.type == "wheelset":
             if self.radius is None:
                 raise ValueError("a wheelset needs its nominal rolling radius 'radius' [m]")
@@ -104,6 +123,25 @@ class Body(_Strict):
         if self.type != "motor" and self.drives is not None:
             raise ValueError(f"'drives' belongs to a motor, not a {self.type}")
         return self
+
+
+def _check_floor_points(body_type: str, points: dict, centre: list) -> None:
+    if body_type != "carbody":
+        raise ValueError(f"'floor_points' belong to the carbody (where EN 12299 measures the ride), "
+                         f"not to a {body_type}")
+    if not 1 <= len(points) <= MAX_FLOOR_POINTS:
+        raise ValueError(f"floor_points: {len(points)} points; give 1 to {MAX_FLOOR_POINTS}")
+    for name, entry in points.items():
+        if not _POINT_NAME.fullmatch(name):
+            raise ValueError(f"floor_points: name {name!r}: a letter, then up to 31 letters, digits, "
+                             f"'_' or '-'")
+        x, y, z = quantity(entry, "m", "vector", what=f"floor_points.{name} [x, y, z]")
+        reach = math.hypot(x - centre[0], y - centre[1])
+        if reach > FLOOR_POINT_REACH or not 0.0 < z < FLOOR_POINT_HEIGHT:
+            raise ValueError(
+                f"floor_points.{name} = {[x, y, z]} m: a point on the carbody's floor lies within "
+                f"{FLOOR_POINT_REACH:g} m of its centre of gravity horizontally (this one "
+                f"{reach:.3g} m) and 0 to {FLOOR_POINT_HEIGHT:g} m above rail (vehicle coordinates)")
 
 
 class Element(_Strict):
@@ -299,6 +337,14 @@ class MultibodyVehicle:
     def total_mass(self) -> float:
         return float(sum(b.mass.value for b in self.schema.bodies.values()))
 
+    def floor_points(self) -> dict[str, list[float]]:
+        """The carbody's floor points: name → position [x, y, z] [m] relative to its centre of
+        gravity (vehicle axes), in the description's order; empty if it gives none."""
+        carbody = self.schema.bodies[self.body_names("carbody")[0]]
+        centre = carbody.position.value
+        return {name: [float(v) - float(c) for v, c in zip(entry.value, centre)]
+                for name, entry in (carbody.floor_points or {}).items()}
+
     def entries(self):
         """(dotted name, value, units, source) of every physical value."""
         def walk(prefix, model):
@@ -308,6 +354,8 @@ class MultibodyVehicle:
                     yield f"{prefix}.{key}", item.value, item.units, item.source
         for name, body in self.schema.bodies.items():
             yield from walk(f"bodies.{name}", body)
+            for point, entry in (body.floor_points or {}).items():
+                yield f"bodies.{name}.floor_points.{point}", entry.value, entry.units, entry.source
         for name, element in self.schema.elements.items():
             yield from walk(f"elements.{name}", element)
         yield from walk("wheel_rail", self.schema.wheel_rail)
