@@ -14,6 +14,8 @@ axis) when the results have it; otherwise the summary says that floor accelerati
 
 from __future__ import annotations
 
+import warnings
+
 import xarray as xr
 
 from ..constants import STANDARD_GRAVITY
@@ -67,12 +69,18 @@ def running_evaluation(dataset: xr.Dataset, friction: float | None = None) -> di
     ride, note = None, ""
     if "floor_acceleration" in dataset.variables:
         try:
-            ride = ride_evaluation(dataset)
+            # the weightings' warnings (a digital filter a few per cent off near 63 Hz) become a
+            # line of the summary, not a Python warning on the terminal
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                ride = ride_evaluation(dataset)
+            ride.attrs["notes"] = "\n".join(dict.fromkeys(str(w.message) for w in caught))
         except EvaluationError as exc:
             note = f"ride comfort not evaluated: {exc}"
     else:
         note = ("ride comfort not evaluated: the results have no floor_acceleration (carbody floor "
-                "points), which EN 12299 and Sperling need")
+                "points, 'floor_points' of the carbody in the vehicle description), which EN 12299 "
+                "and Sperling need")
     return {"safety": safety, "ride": ride, "ride_note": note}
 
 
@@ -81,6 +89,7 @@ def format_running(evaluation: dict) -> str:
     text = format_safety(evaluation["safety"]) + f"\nfriction at the flange: {evaluation['safety'].attrs['friction']:g}"
     if evaluation["ride"] is not None:
         text += "\n\n" + format_ride(evaluation["ride"])
+        text += "".join(f"\nnote: {line}" for line in evaluation["ride"].attrs.get("notes", "").splitlines())
     else:
         text += "\n\n" + evaluation["ride_note"]
     return text
