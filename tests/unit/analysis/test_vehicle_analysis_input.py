@@ -100,10 +100,12 @@ def test_eigen_command_prints_named_modes_as_json():
     assert any(row["name"] == "wheelset_1 kinematic (hunting)" for row in data["modes"])
 
 
-def test_multibody_run_gets_a_safety_summary_and_says_ride_needs_floor_points():
+def test_multibody_run_gets_a_safety_summary_and_says_what_ride_needs():
     """A short run of Manchester vehicle 1 at 30 m/s on ideal straight track: the evaluation
     takes the run's friction from its scenario (dry rail, μ0 of the Polach set) and Q0 as the
-    weight share; without floor_acceleration the ride part says what is missing."""
+    weight share; its floor accelerations, sampled at 100 Hz, are too coarse for the ride
+    weightings, and the ride part says so and what output interval would do; without
+    floor_acceleration it says what is missing."""
     from pathlib import Path
 
     import locodyn
@@ -118,5 +120,8 @@ def test_multibody_run_gets_a_safety_summary_and_says_ride_needs_floor_points():
     total = parsed.vehicle_description().total_mass()
     assert static_wheel_load(ds) == pytest.approx(total * STANDARD_GRAVITY / 8, rel=1e-12)
     assert evaluation["ride"] is None
-    assert "floor_acceleration" in evaluation["ride_note"]
+    assert "sampling rate 100 Hz is too low" in evaluation["ride_note"]
+    assert "an output interval of at most 2.5 ms" in evaluation["ride_note"]
+    without = running_evaluation(ds.drop_vars(["floor_acceleration", "floor_point_position"]))
+    assert "no floor_acceleration" in without["ride_note"] and "floor_points" in without["ride_note"]
     assert set(evaluation["safety"]["track_shift_force_pass"].values) == {1}
