@@ -80,6 +80,9 @@ PORTS = (
     Port("moment", "N m", "sum", "moments about the centre of gravity, frame coordinates", count=3),
     Port("acceleration", "m/s2", "out", "acceleration an accelerometer at the centre of gravity "
          "measures in body axes, less 1 g vertically", count=3),
+    Port("angular_acceleration", "rad/s2", "out", "absolute angular acceleration ω̇ + q̈ in frame "
+         "coordinates, as the Euler equations take it (a wheelset's spin acceleration excluded)",
+         count=3),
     Port("holding_force", "N", "out", "force holding the reference body's speed (hold_speed)"),
     Port("holding_work", "W", "add", "power of the holding force", optional=True),
     Port("kinetic_energy", "J", "add", "kinetic energy (a wheelset's spin excluded)", optional=True),
@@ -213,6 +216,11 @@ def _dynamics(i, y, dydt, s, p, l, x, speed_rate_ref):
     else:
         dydt[o + 4] = 0.0
         dydt[o + 10] = 0.0
+        ry = 0.0
+    a = l[i, L.angular_acceleration]
+    s[a] = rx + speed_rate * w1x
+    s[a + 1] = ry + speed_rate * w1y + a2y
+    s[a + 2] = rz + speed_rate * w1z + a2z
     return speed_rate
 
 
@@ -234,13 +242,17 @@ def dynamics(t, y, dydt, s, p, l, x, d):
 
 @njit(cache=True)
 def accelerometer(t, y, dydt, s, p, l, x, d):
-    """What an accelerometer on the body reads (F/m in body axes) less 1 g vertically."""
+    """What an accelerometer on the body reads (F/m in body axes) less 1 g vertically; F every
+    force but gravity, the force holding a reference body's speed included (it acts along the
+    frame's x: :func:`_dynamics`)."""
     for i in range(p.shape[0]):
         o = x[i]
         f = l[i, L.force]
         mass = p[i, P.mass]
         r = rotation(y[o + 3], y[o + 4], y[o + 5])
         fx, fy, fz = s[f] / mass, s[f + 1] / mass, s[f + 2] / mass
+        if p[i, P.reference] > 0.5 and p[i, P.hold_speed] > 0.5:
+            fx += s[l[i, L.holding_force]] / mass
         a = l[i, L.acceleration]
         s[a] = r[0] * fx + r[3] * fy + r[6] * fz
         s[a + 1] = r[1] * fx + r[4] * fy + r[7] * fz
@@ -271,11 +283,12 @@ KIND = Kind(
               writes=("motion", "track", "position", "orientation", "kinetic_energy", "potential_energy")),
         Stage("reference_dynamics", reference_dynamics, reads=("force", "moment", "spin", "motion"),
               rows=_reference,
-              writes=("frame_acceleration", "holding_force", "holding_work")),
+              writes=("frame_acceleration", "holding_force", "holding_work", "angular_acceleration")),
         Stage("dynamics", dynamics, reads=("force", "moment", "spin", "motion", "reference_acceleration"),
               rows=_follower,
-              writes=("holding_force", "holding_work")),
-        Stage("accelerometer", accelerometer, reads=("force",), writes=("acceleration",), role="output"),
+              writes=("holding_force", "holding_work", "angular_acceleration")),
+        Stage("accelerometer", accelerometer, reads=("force", "holding_force"), writes=("acceleration",),
+              role="output"),
     ),
     outputs=(
         Output("body_displacement", "position", "m", "displacement of the centre of gravity "
