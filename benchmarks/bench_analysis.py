@@ -1,6 +1,7 @@
-"""Cost of the vehicle analyses on Manchester benchmark vehicle 1 (straight track, speed held).
+"""Cost of the vehicle analyses on a multibody vehicle (straight track, speed held): Manchester
+benchmark vehicle 1 by default, the 3-D EU07 with ``--eu07``.
 
-Run:  python benchmarks/bench_analysis.py [--fresh-cache]
+Run:  python benchmarks/bench_analysis.py [--eu07] [--fresh-cache]
 
 Prints the time to prepare the linearisation (assembly, compiled code from the cache or compiled,
 the steady state at rest) separately, then after a warm-up: one linearisation + eigenvalues at
@@ -26,10 +27,12 @@ from locodyn.analysis.curving import curving  # noqa: E402
 from locodyn.analysis.linear import prepare  # noqa: E402
 from locodyn.analysis.modes import eigen_sweep, modes_at  # noqa: E402
 
-SCENARIO = Path(__file__).parents[1] / "tests" / "data" / "manchester-straight.toml"
+SCENARIO = (Path(__file__).parent / "eu07-3d-straight.toml" if "--eu07" in sys.argv
+            else Path(__file__).parents[1] / "tests" / "data" / "manchester-straight.toml")
 
 
 def main():
+    print(f"scenario: {SCENARIO.name}")
     started = time.perf_counter()
     linearisation = prepare(SCENARIO)
     print(f"prepare (assembly, compiled code, rest state): {time.perf_counter() - started:.2f} s")

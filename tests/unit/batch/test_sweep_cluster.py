@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -125,11 +126,13 @@ def test_losing_the_scheduler_stops_the_study_and_keeps_the_finished_cases(tmp_p
             processes[0].kill()
             seen["killed"] = state.done
 
-    with pytest.raises(SweepAborted, match="stopped after 2 of 8 cases") as caught:
+    # a case already finished on its worker when the scheduler died may still be counted
+    with pytest.raises(SweepAborted, match=r"stopped after [2-7] of 8 cases") as caught:
         sweep(study_file, tmp_path / "out", scheduler=address, progress=progress)
     assert "run the same study again" in str(caught.value)
+    counted = int(re.search(r"stopped after (\d) of 8", str(caught.value)).group(1))
     done = sorted(p.name for p in (tmp_path / "out" / "cases").glob("case-*.nc"))
-    assert len(done) >= 2 and not (tmp_path / "out" / "summary.nc").exists()
+    assert len(done) >= counted and not (tmp_path / "out" / "summary.nc").exists()
 
 
 def test_losing_every_worker_stops_the_study(tmp_path, study_file, scheduler):
