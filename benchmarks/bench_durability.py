@@ -23,8 +23,8 @@ import numpy as np
 import rainflow
 
 from locodyn.durability.damage import cycles_damage
-from locodyn.durability.schema import validate
-from locodyn.durability.sn import SNCurve
+from locodyn.fatigue.schema import validate
+from locodyn.fatigue.sn import SNCurve
 from locodyn.durability.spectra import rainflow_cycles
 
 SAMPLES = 1_000_000

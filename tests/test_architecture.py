@@ -14,7 +14,7 @@ import locodyn
 
 PACKAGE = Path(locodyn.__file__).parent
 BASE = {"constants", "tomlfile", "validation", "_version", "_compiled_cache"}
-PHYSICS = {"traction", "drivetrain", "contact", "track", "mechanics", "operation"}
+PHYSICS = {"traction", "drivetrain", "contact", "track", "mechanics", "operation", "fatigue"}
 LAYERS = [  # each layer may import its own and the layers before it
     BASE,
     PHYSICS,

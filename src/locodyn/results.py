@@ -256,3 +256,15 @@ def run_vehicle(ds: xr.Dataset):
     if not Path(source).is_file():
         source = ds.attrs.get("vehicle", "eu07")
     return load_vehicle(source, overrides=run_scenario(ds).get("overrides") or None)
+
+
+def run_description(ds: xr.Dataset):
+    """The vehicle description a results file was computed with, longitudinal or multibody (a
+    :class:`~locodyn.vehicle.multibody_description.MultibodyVehicle` with its traction), its
+    scenario's overrides applied; found as in :func:`run_vehicle`."""
+    from .vehicle.multibody_description import load_any_vehicle
+
+    source = ds.attrs.get("vehicle_file") or ds.attrs.get("vehicle", "eu07")
+    if not Path(source).is_file():
+        source = ds.attrs.get("vehicle", "eu07")
+    return load_any_vehicle(source, overrides=run_scenario(ds).get("overrides") or None)

@@ -26,6 +26,16 @@ def _models_of(annotation) -> list[type[BaseModel]]:
     return []
 
 
+def _containers(annotation) -> list:
+    """The dict, list and tuple annotations an annotation can be (through Annotated and Optional)."""
+    origin = typing.get_origin(annotation)
+    if origin is typing.Annotated:
+        return _containers(typing.get_args(annotation)[0])
+    if origin in (typing.Union, types.UnionType):
+        return [c for arg in typing.get_args(annotation) for c in _containers(arg)]
+    return [annotation] if origin in (dict, list, tuple) else []
+
+
 def _tag_of(model: type[BaseModel], value) -> bool:
     """Whether a Literal field of the model (a union's discriminator) takes ``value``."""
     for info in model.model_fields.values():
@@ -60,10 +70,10 @@ def _walk(root: type[BaseModel], loc) -> tuple[str, type[BaseModel] | None]:
         for owner in owners:
             annotation = owner.model_fields[part].annotation
             inner += _models_of(annotation)
-            if typing.get_origin(annotation) in (dict, list, tuple):  # dict[str, Model], list[Model]
-                for arg in typing.get_args(annotation):
+            for container in _containers(annotation):  # dict[str, Model], list[Model]
+                for arg in typing.get_args(container):
                     inner += _models_of(arg)
-                dict_key = typing.get_origin(annotation) is dict
+                dict_key = dict_key or typing.get_origin(container) is dict
         models = list(dict.fromkeys(inner))
     return text, (models[0] if len(models) == 1 else None)
 

@@ -19,7 +19,7 @@ def durability(
 ):
     """Fatigue damage, life and overhaul interval of the drive train under a duty cycle."""
     from ..durability.duty import durability_analysis, load_duty
-    from ..durability.errors import DurabilityError
+    from ..durability import DurabilityError
     from ..durability.plots import save_durability_figures
     from ..durability.tables import format_durability
     from ..results import write_netcdf
@@ -45,7 +45,7 @@ def report(
     duty: Optional[Path] = typer.Option(None, "--durability", help="duty-cycle TOML file: add the durability table"),
 ):
     """One self-contained HTML page of a run: scenario, parameters, events, summary, figures."""
-    from ..durability.errors import DurabilityError
+    from ..durability import DurabilityError
     from ..report import ReportError, write_report
 
     target = out or file.with_suffix(".html")

@@ -21,9 +21,10 @@ import math
 import numpy as np
 import xarray as xr
 
-from .errors import DurabilityError
-from .parameters import Component, DurabilityParameters, GearPair
-from .sn import SNCurve
+from ..fatigue.errors import DurabilityError
+from ..fatigue.parameters import Component, DurabilityParameters, GearPair
+from ..fatigue.sn import SNCurve
+from .data import rated_parameters
 from .spectra import Cycles, load_history, rainflow_cycles, shaft_speed
 
 
@@ -166,8 +167,10 @@ def run_damage(ds: xr.Dataset, parameters: DurabilityParameters) -> xr.Dataset:
     """Damage of every component of a durability set in one run: (component, wheelset).
 
     A component whose load the run lacks (``coupling_torque`` of a rigid drive) gets NaN and its
-    name in ``attrs["missing"]``.
+    name in ``attrs["missing"]``. The teeth are rated with K_v = 1 if the run simulated the mesh
+    excitation (:func:`locodyn.durability.data.rated_parameters`); ``attrs["dynamic_factor"]``.
     """
+    parameters = rated_parameters(parameters, ds)
     names = list(parameters.durability)
     wheelsets = ds.wheelset.values
     shape = (len(names), len(wheelsets))
@@ -193,4 +196,8 @@ def run_damage(ds: xr.Dataset, parameters: DurabilityParameters) -> xr.Dataset:
     }
     coords = {"component": ("component", names, {"long_name": "drive-train component"}),
               "wheelset": ("wheelset", wheelsets, {"long_name": "wheelset, from the front"})}
-    return xr.Dataset(data, coords=coords, attrs={"missing": "; ".join(missing)})
+    attrs = {"missing": "; ".join(missing)}
+    if parameters.gear_pair is not None:
+        attrs["dynamic_factor"] = parameters.gear_pair.v("dynamic_factor")
+        attrs["dynamic_factor_source"] = parameters.gear_pair.dynamic_factor.source
+    return xr.Dataset(data, coords=coords, attrs=attrs)

@@ -7,8 +7,9 @@ A duty file (TOML; every key checked, unknown keys are errors)::
     days_per_year = 300.0         # [d] days in service per year (needed by per_day entries)
     damage_fraction = 0.5         # overhaul / inspection when this fraction of the damage sum is used
     reference_interval = 720000.0 # [km] optional: an interval to set the result beside (EU07 P4)
-    durability = "eu07"           # optional: durability set (built-in name or TOML path); default:
-                                  # the built-in set of the runs' vehicle
+    vehicle = "eu07"              # optional: the vehicle description (built-in name or TOML path)
+                                  # whose durability tables rate every run; default: each run's own
+                                  # vehicle, its scenario's overrides applied
 
     [[entries]]
     name = "passenger start"      # optional, default the scenario's or file's name
@@ -18,7 +19,9 @@ A duty file (TOML; every key checked, unknown keys are errors)::
     results = "freight.nc"        # ... a results file of 'locodyn run'
     per_day = 4.0                 # this many times per day in service
 
-Paths are relative to the duty file. Damage per year D_y = Σₑ nₑ Dₑ (nₑ runs per year, Dₑ the
+Paths are relative to the duty file. Every run is rated against the same components and S–N
+curves; its gear pair is its vehicle's, with K_v = 1 where the run simulated the mesh excitation
+(:func:`locodyn.durability.data.rated_parameters`). Damage per year D_y = Σₑ nₑ Dₑ (nₑ runs per year, Dₑ the
 damage of one run); life = 1/D_y years and km_per_year/D_y km; the interval is damage_fraction
 times the life. Each component's damage is per wheelset; the table reports the worst wheelset.
 """
@@ -33,10 +36,11 @@ import numpy as np
 import xarray as xr
 from pydantic import Field, model_validator
 
+from ..fatigue.errors import DurabilityError
+from ..fatigue.parameters import DurabilityParameters
+from ..fatigue.schema import Strict, read_toml, validate
 from .damage import component_damage
-from .errors import DurabilityError
-from .parameters import DurabilityParameters, load_durability_parameters
-from .schema import Strict, read_toml, validate
+from .data import load_durability_parameters, mesh_dynamics_simulated, rated_parameters, run_durability_parameters
 from .spectra import DEFAULT_LEVEL_BINS, DEFAULT_MEAN_BINS, DEFAULT_RANGE_BINS, bin_edges, \
     load_duration, load_history, rainflow_cycles, range_mean_matrix, shaft_speed
 
@@ -84,7 +88,8 @@ class Duty(Strict):
     days_per_year: Annotated[float, Field(gt=0.0, le=366.0)] | None = None
     damage_fraction: Annotated[float, Field(gt=0.0, le=1.0)]
     reference_interval: Positive | None = None
-    durability: Annotated[str, Field(min_length=1)] | None = None
+    vehicle: Annotated[str, Field(min_length=1)] | None = None
+    """The vehicle description whose durability tables rate the runs; default each run's own."""
     entries: Annotated[list[Entry], Field(min_length=1)]
 
     @model_validator(mode="after")
@@ -106,26 +111,20 @@ def load_duty(source: str | Path) -> tuple[Duty, Path]:
     data = read_toml(path, "duty file")
     duty = validate(Duty, data, f"duty file {path}")
     folder = path.parent
-    if duty.durability is not None:  # a set that does not load stops the analysis before any run
-        load_durability_parameters(durability_source(duty.durability, folder))
+    if duty.vehicle is not None:  # data that do not load stop the analysis before any run
+        try:
+            load_durability_parameters(duty.vehicle, relative_to=folder)
+        except DurabilityError as exc:
+            raise DurabilityError(f"duty file {path}: 'vehicle' = {duty.vehicle!r}: {exc}") from None
     for i, entry in enumerate(duty.entries):
         target = _results_path(entry, folder)
         if target is not None and not target.is_file():
             raise DurabilityError(f"duty file {path}: 'entries[{i}].results' = {entry.results!r}: "
                                   f"no such file ({target})")
         if entry.scenario is not None:
-            _check_scenario(entry, folder, f"duty file {path}: 'entries[{i}].scenario'")
+            _check_scenario(entry, folder, f"duty file {path}: 'entries[{i}].scenario'",
+                            needs_data=duty.vehicle is None)
     return duty, folder
-
-
-def durability_source(name: str, folder: Path) -> str:
-    """A durability set named in a duty file: a built-in name, or a path relative to the file."""
-    from .parameters import builtin_durability_sets
-
-    if name in builtin_durability_sets():
-        return name
-    path = Path(name)
-    return str(path if path.is_absolute() else folder / path)
 
 
 def _results_path(entry: Entry, folder: Path) -> Path | None:
@@ -144,11 +143,14 @@ def _scenario_source(entry: Entry, folder: Path) -> str:
     return str(path if path.is_absolute() else folder / path)
 
 
-def _check_scenario(entry: Entry, folder: Path, key: str) -> None:
+def _check_scenario(entry: Entry, folder: Path, key: str, needs_data: bool) -> None:
+    """The scenario loads, and (``needs_data``) its vehicle has durability data, before any run."""
     from ..scenario import load_scenario
 
     try:
-        load_scenario(_scenario_source(entry, folder))
+        scenario, _ = load_scenario(_scenario_source(entry, folder))
+        if needs_data:
+            scenario.vehicle_description().durability_parameters()
     except ValueError as exc:
         raise DurabilityError(f"{key} = {entry.scenario!r}: {exc}") from None
 
@@ -160,6 +162,8 @@ class _RunDamage:
     label: str
     source: str
     runs_per_year: float
+    dynamic_factor: float              # K_v the run's teeth were rated with (nan: no gear pair)
+    mesh_excitation: bool              # the run simulated the mesh-stiffness variation
     damage: np.ndarray                 # (component, wheelset)
     cycles: np.ndarray
     peak: np.ndarray
@@ -213,7 +217,8 @@ def _entry_damage(ds: xr.Dataset, parameters: DurabilityParameters, label: str, 
     spectrum = {w: (load.isel(wheelset=w).values, time, speed.isel(wheelset=w).values)
                 for w in range(n_wheelsets)}
     distance = float(ds.distance[-1] - ds.distance[0]) if "distance" in ds else float("nan")
-    return _RunDamage(label, source, runs_per_year, damage, cycles, peak, float(time[-1] - time[0]),
+    factor = parameters.gear_pair.v("dynamic_factor") if parameters.gear_pair is not None else float("nan")
+    return _RunDamage(label, source, runs_per_year, factor, mesh_dynamics_simulated(ds), damage, cycles, peak, float(time[-1] - time[0]),
                       distance, levels, spectrum)
 
 
@@ -254,8 +259,8 @@ def durability_analysis(duty, progress: Callable[[str], None] | None = None) -> 
 
     duty, folder = load_duty(duty) if isinstance(duty, (str, Path)) else duty
     say = progress or (lambda message: None)
-    parameters = (load_durability_parameters(durability_source(duty.durability, folder))
-                  if duty.durability else None)
+    named = (load_durability_parameters(duty.vehicle, relative_to=folder) if duty.vehicle else None)
+    first: DurabilityParameters | None = None
     runs: list[_RunDamage] = []
     simulated: dict[str, xr.Dataset] = {}
     for i, entry in enumerate(duty.entries):
@@ -274,20 +279,18 @@ def durability_analysis(duty, progress: Callable[[str], None] | None = None) -> 
                 say(f"running {source}")
                 simulated[source] = simulate(source)
             ds = simulated[source]
-        if parameters is None:
-            parameters = _parameters_of(ds, origin)
+        parameters = named or run_durability_parameters(ds, f"{origin}, {source}")
+        if first is None:
+            first = parameters
+        elif parameters.durability != first.durability:
+            raise DurabilityError(
+                f"{origin}, {source}: vehicle {parameters.name!r} rates other components or S-N curves "
+                f"than entries[0] ({first.name!r}); the runs of one duty share them (name one "
+                "vehicle with vehicle = \"...\" in the duty file)")
         check_results(ds, parameters, f"{origin}, {source}")
-        runs.append(_entry_damage(ds, parameters, entry.label, source, duty.runs_per_year(entry)))
-    return _assemble(duty, parameters, runs)
-
-
-def _parameters_of(ds: xr.Dataset, origin: str) -> DurabilityParameters:
-    vehicle = ds.attrs.get("vehicle", "")
-    try:
-        return load_durability_parameters(vehicle)
-    except DurabilityError:
-        raise DurabilityError(f"{origin}: no built-in durability set for vehicle {vehicle!r}; "
-                              "name one with durability = \"...\" in the duty file") from None
+        rated = rated_parameters(parameters, ds)
+        runs.append(_entry_damage(ds, rated, entry.label, source, duty.runs_per_year(entry)))
+    return _assemble(duty, first, runs)
 
 
 def _spectra(runs: list[_RunDamage]):
@@ -336,6 +339,8 @@ def _assemble(duty: Duty, parameters: DurabilityParameters, runs: list[_RunDamag
     q = SPECTRUM_QUANTITY
     data = {
         "runs_per_year": (entry_dims, rate, {"units": "1/year", "long_name": "runs per year"}),
+        "mesh_excitation": (entry_dims, [int(r.mesh_excitation) for r in runs], {"units": "1", "long_name": "1: the run simulated the gear-mesh stiffness variation (mesh excitation)"}),
+        "dynamic_factor": (entry_dims, [r.dynamic_factor for r in runs], {"units": "1", "long_name": "ISO 6336 dynamic factor K_v the run's gear teeth were rated with (1: the run simulated the mesh excitation)"}),
         "run_duration": (entry_dims, [r.duration for r in runs], {"units": "s", "long_name": "simulated time of one run"}),
         "run_distance": (entry_dims, [r.distance for r in runs], {"units": "m", "long_name": "distance of one run"}),
         "damage_per_run": (("entry",) + cw, per_run, {"units": "1", "long_name": "Palmgren-Miner damage of one run (per tooth for gear teeth)"}),
@@ -373,6 +378,7 @@ def _assemble(duty: Duty, parameters: DurabilityParameters, runs: list[_RunDamag
         "title": "locodyn durability analysis",
         "description": duty.description,
         "durability_set": parameters.name,
+        "dynamic_factor_source": parameters.gear_pair.dynamic_factor.source if parameters.gear_pair else "",
         "km_per_year": duty.km_per_year,
         "damage_fraction": duty.damage_fraction,
         "reference_interval_km": duty.reference_interval or 0.0,

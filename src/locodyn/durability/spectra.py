@@ -19,7 +19,7 @@ import numpy as np
 import rainflow
 import xarray as xr
 
-from .errors import DurabilityError
+from ..fatigue.errors import DurabilityError
 
 DEFAULT_RANGE_BINS = 32
 DEFAULT_MEAN_BINS = 16

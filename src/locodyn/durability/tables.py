@@ -60,6 +60,19 @@ def durability_rows(ds: xr.Dataset) -> list[dict]:
     return rows
 
 
+def dynamic_factor_lines(ds: xr.Dataset) -> list[str]:
+    """Which ISO 6336 dynamic factor K_v rated each run's teeth, and why (one line, or none)."""
+    if "dynamic_factor" not in ds or np.isnan(ds.dynamic_factor.values).all():
+        return []
+    runs = {}
+    for entry, factor, mesh in zip(ds.entry.values, ds.dynamic_factor.values, ds.mesh_excitation.values):
+        runs.setdefault((float(factor), bool(mesh)), []).append(str(entry))
+    parts = [f"{factor:g} for {', '.join(entries)} ("
+             + ("mesh excitation simulated, so not counted again" if mesh else "the vehicle's data") + ")"
+             for (factor, mesh), entries in runs.items()]
+    return ["tooth stresses with the dynamic factor K_v = " + "; ".join(parts)]
+
+
 HEADER = ("component", "wheelset", "damage/year", "life [years]", "life [km]", "interval [km]",
           "D at reference", "reserve factor")
 
@@ -91,6 +104,7 @@ def format_durability(ds: xr.Dataset) -> str:
         if reference:
             verdict += f"; reference interval {reference:.0f} km"
         lines.append(verdict)
+    lines += dynamic_factor_lines(ds)
     if "reserve_factor" in ds:
         lines.append(f"reserve factor: factor on every cycle's stress (or torque) level that would use the "
                      f"damage fraction {fraction:g} within the reference interval")

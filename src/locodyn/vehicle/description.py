@@ -7,9 +7,14 @@ whether it may differ per instance: in the per-instance sections (``wheelset``, 
 wheelset, ``motor`` per motor) a value is either one number for all instances or a list with one
 number per instance. Physically impossible vehicles are refused before anything runs.
 
+Durability data (optional): ``[gear_pair]`` (ISO 6336 inputs) and one ``[durability.NAME]`` table
+per drive-train component with its load, counting and S–N curve, validated by the models of
+:mod:`locodyn.fatigue.parameters` (see there for the keys).
+
 Any value can be overridden by its dotted name (:func:`apply_overrides`), per instance where the
 section has instances: ``wheelset[3].radius`` (wheelsets from the front, 1-based),
-``motor[S2].emf_constant`` or ``motor[2].emf_constant``, ``body.mass``.
+``motor[S2].emf_constant`` or ``motor[2].emf_constant``, ``body.mass``; durability values by their
+path, ``gear_pair.dynamic_factor``, ``durability.pinion_tooth_root.curve.slope``.
 """
 
 from __future__ import annotations
@@ -31,6 +36,8 @@ from pydantic import (
     model_validator,
 )
 
+from ..fatigue.errors import DurabilityError
+from ..fatigue.parameters import Component, DurabilityParameters, GearPair
 from ..tomlfile import read_toml
 from ..traction.magnetisation import relative_flux_slope
 from ..validation import error_lines, suggestion
@@ -165,6 +172,8 @@ SECTIONS: dict[str, tuple[str | None, dict[str, Spec]]] = {
         "poisson_ratio": Spec("1", "Poisson's ratio", minimum=0.0, below=0.5),
     }),
 }
+DURABILITY_TABLES = ("gear_pair", "durability")
+"""Optional tables of durability data (:mod:`locodyn.fatigue.parameters`), overridden by path."""
 OPTIONAL_SECTIONS = ("brake",)
 """Sections a vehicle may leave out (a vehicle without them cannot do what they describe)."""
 CONNECTION = {
@@ -301,6 +310,8 @@ VehicleSchema = create_model(
     description=(str, ""),
     **{name: ((model | None, None) if name in OPTIONAL_SECTIONS else (model, ...))
        for name, model in _SECTION_MODELS.items()},
+    gear_pair=(GearPair | None, None),
+    durability=(Annotated[dict[str, Component], Field(min_length=1)] | None, None),
 )
 
 
@@ -374,6 +385,7 @@ def _consistency(v) -> list[str]:
     if not v.body.carbody_mass.value < v.body.mass.value:
         problems.append(f"'body.carbody_mass' = {v.body.carbody_mass.value}: must be below the vehicle's "
                         f"mass {v.body.mass.value}")
+    problems += _durability_consistency(v, wheelsets)
     k_e, k_m = _values(v.motor, "emf_constant", motors), _values(v.motor, "torque_constant", motors)
     for k, (e, m) in enumerate(zip(k_e, k_m), start=1):
         if m > e:
@@ -386,6 +398,25 @@ def _consistency(v) -> list[str]:
         if min(relative_flux_slope(i, *args) for i in currents) <= 0.0:
             problems.append(f"'motor[{k + 1}]': the magnetisation (saturation_current, flux_offset, "
                             f"flux_offset_current = {args}) does not rise monotonically with the current")
+    return problems
+
+
+def _durability_consistency(v, wheelsets: int) -> list[str]:
+    """The gear pair the tooth components need, with the teeth of the drive section."""
+    problems = []
+    if v.durability is not None and v.gear_pair is None:
+        needs = [name for name, c in v.durability.items() if c.stress != "load" or c.cycles == "engagements"]
+        if needs:
+            problems.append(f"'durability.{needs[0]}' (stress = {v.durability[needs[0]].stress!r}, cycles = "
+                            f"{v.durability[needs[0]].cycles!r}) needs a [gear_pair] table"
+                            + (f"; so do {', '.join(needs[1:])}" if len(needs) > 1 else ""))
+    if v.gear_pair is not None:
+        for pair_key, drive_key in (("pinion_teeth", "gear_teeth_pinion"), ("gear_teeth", "gear_teeth_wheel")):
+            teeth = getattr(v.gear_pair, pair_key).value
+            drive = _values(v.drive, drive_key, wheelsets)
+            if any(z != teeth for z in drive):
+                problems.append(f"'gear_pair.{pair_key}' = {teeth:g}: the drive's {drive_key} = {drive}; "
+                                f"the rated gear pair must be the one that drives")
     return problems
 
 
@@ -460,6 +491,26 @@ class Vehicle:
             for key in CONNECTION:
                 entry = getattr(connection, key)
                 yield f"circuit.connections.{name}.{key}", entry.value, entry.units, entry.source
+        if self.schema.gear_pair is not None:
+            for key in type(self.schema.gear_pair).model_fields:
+                entry = getattr(self.schema.gear_pair, key)
+                yield f"gear_pair.{key}", entry.value, entry.units, entry.source
+        for name, component in (self.schema.durability or {}).items():
+            curve = component.curve
+            for key in type(curve).model_fields:
+                entry = getattr(curve, key)
+                if entry is not None and hasattr(entry, "source"):
+                    yield f"durability.{name}.curve.{key}", entry.value, entry.units, entry.source
+
+    def durability_parameters(self) -> DurabilityParameters:
+        """The vehicle's gear pair and components with their S–N curves, for the durability analysis."""
+        if self.schema.durability is None:
+            raise DurabilityError(
+                f"vehicle '{self.name}' ({self.path}) has no [durability.<component>] tables: the durability "
+                "analysis needs each drive-train component's load, counting and S-N curve there "
+                "(and a [gear_pair] table for gear teeth), as in the built-in eu07.toml")
+        return DurabilityParameters(name=self.name, description=self.schema.description,
+                                    gear_pair=self.schema.gear_pair, durability=dict(self.schema.durability))
 
     @property
     def values(self) -> dict:
@@ -541,6 +592,9 @@ def apply_overrides(data: dict, overrides: dict) -> dict:
     """
     data = copy.deepcopy(data)
     for name, new in overrides.items():
+        if str(name).split(".", 1)[0] in DURABILITY_TABLES:
+            _override_path(data, str(name), new)
+            continue
         section, index, key = _parse_name(str(name))
         if section not in SECTIONS:
             raise VehicleError(f"override '{name}': no section '{section}'"
@@ -579,6 +633,45 @@ def apply_overrides(data: dict, overrides: dict) -> dict:
         values[position] = new
         entry.update(value=values, source=f"{entry.get('source', '')}; override: {name}")
     return data
+
+
+def _override_path(data: dict, name: str, new) -> None:
+    """Replace a durability value by its path, e.g. 'durability.pinion_tooth_root.curve.slope'.
+
+    A ``{ value, units, source }`` entry takes a number (or ``{value, units}``, units checked) and
+    the source "override: <name>"; a plain key (a component's ``load``, ``cycles`` …) takes its new text.
+    """
+    parts = name.split(".")
+    table = data
+    for depth, part in enumerate(parts[:-1]):
+        if not isinstance(table, dict) or part not in table:
+            where = ".".join(parts[:depth]) or "the vehicle"
+            known = list(table) if isinstance(table, dict) else []
+            raise VehicleError(f"override '{name}': {where} has no '{part}'{suggestion(part, known)}"
+                               + (f" (has: {', '.join(known)})" if known else ""))
+        table = table[part]
+    key = parts[-1]
+    if not isinstance(table, dict) or key not in table or len(parts) < 2:
+        known = list(table) if isinstance(table, dict) else []
+        raise VehicleError(f"override '{name}': the vehicle has no value '{name}' to override"
+                           f"{suggestion(key, known)}")
+    entry = table[key]
+    if isinstance(entry, dict) and "value" in entry:
+        if isinstance(new, dict):
+            unknown = set(new) - {"value", "units"}
+            if unknown or "value" not in new:
+                raise VehicleError(f"override '{name}' = {new!r}: give a value, or a table with "
+                                   f"'value' and 'units'")
+            if "units" in new and canonical_units(new["units"]) != canonical_units(entry.get("units", "")):
+                raise VehicleError(f"override '{name}': units {new['units']!r}, but this value is in "
+                                   f"{entry.get('units')!r}")
+            new = new["value"]
+        entry.update(value=new, source=f"override: {name}")
+    elif isinstance(entry, dict):
+        raise VehicleError(f"override '{name}': a table, not a value; name one of its values "
+                           f"({', '.join(entry)})")
+    else:
+        table[key] = new
 
 
 def _count_of(data, section) -> int:

@@ -33,10 +33,11 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
+from ..fatigue.errors import DurabilityError
 from ..mechanics.suspension import FORCE_LAWS, TORSION_LAWS
 from ..tomlfile import read_toml
 from ..validation import error_lines, suggestion
-from .description import SECTIONS, Value, Vehicle, VehicleError, canonical_units, load_vehicle, resolve_vehicle
+from .description import DURABILITY_TABLES, SECTIONS, Value, Vehicle, VehicleError, canonical_units, load_vehicle, resolve_vehicle
 
 BODY_TYPES = ("carbody", "bogie", "wheelset", "motor")
 ELEMENT_TYPES = FORCE_LAWS + TORSION_LAWS
@@ -299,6 +300,14 @@ class MultibodyVehicle:
     def total_mass(self) -> float:
         return float(sum(b.mass.value for b in self.schema.bodies.values()))
 
+    def durability_parameters(self):
+        """The durability data of the drive: those of the traction description, which owns the
+        drive (a multibody description names its drive through ``traction``, it does not copy it)."""
+        if self.traction is None:
+            raise DurabilityError(f"vehicle '{self.name}' ({self.path}) has no traction description, "
+                                  "hence no drive train whose durability could be analysed")
+        return self.traction.durability_parameters()
+
     def entries(self):
         """(dotted name, value, units, source) of every physical value."""
         def walk(prefix, model):
@@ -324,7 +333,7 @@ def _apply(data: dict, overrides: dict) -> tuple[dict, dict]:
     traction = {}
     for name, new in overrides.items():
         head = str(name).split(".", 1)[0].split("[", 1)[0]
-        if head in SECTIONS:
+        if head in SECTIONS or head in DURABILITY_TABLES:
             traction[name] = new
             continue
         parts = str(name).split(".")
@@ -377,3 +386,15 @@ def load_multibody(source, overrides: dict | None = None, relative_to: Path | No
         raise VehicleError(f"overrides {sorted(traction_overrides)}: vehicle {schema.name!r} has no "
                            f"traction description")
     return MultibodyVehicle(schema.name, path, schema, data, traction)
+
+
+def load_any_vehicle(source, overrides: dict | None = None, relative_to: Path | None = None):
+    """A longitudinal :class:`Vehicle` or a :class:`MultibodyVehicle`, whichever the file describes."""
+    if isinstance(source, (Vehicle, MultibodyVehicle)):
+        return load_vehicle(source, overrides) if isinstance(source, Vehicle) else (
+            load_multibody(source.path, overrides, data=source.data) if overrides else source)
+    path = resolve_vehicle(source, relative_to)
+    data = read_toml(path, f"vehicle {str(source)!r}", VehicleError)
+    if is_multibody(data):
+        return load_multibody(path, overrides, data=data)
+    return load_vehicle(path, overrides)

@@ -27,7 +27,8 @@ SLOPE = 6.0
 
 
 def eu07_gear_pair_text() -> str:
-    text = (resources.files("locodyn") / "data" / "vehicles" / "eu07_durability.toml").read_text(encoding="utf-8")
+    """The built-in EU07 description up to its components: every section and the [gear_pair]."""
+    text = (resources.files("locodyn") / "data" / "vehicles" / "eu07.toml").read_text(encoding="utf-8")
     return text[: text.index("[durability.")]
 
 
@@ -83,7 +84,7 @@ km_per_year = 100000.0
 days_per_year = 250.0
 damage_fraction = 0.5
 reference_interval = 720000.0
-durability = "set.toml"
+vehicle = "set.toml"
 [[entries]]
 name = "a"
 results = "a.nc"
@@ -156,7 +157,7 @@ def write_duty(folder, text):
     return path
 
 
-BASE = 'km_per_year = 1.0e5\ndamage_fraction = 0.5\ndurability = "set.toml"\n'
+BASE = 'km_per_year = 1.0e5\ndamage_fraction = 0.5\nvehicle = "set.toml"\n'
 
 
 @pytest.mark.parametrize("entries,message", [

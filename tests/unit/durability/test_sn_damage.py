@@ -24,8 +24,8 @@ from locodyn.durability.damage import (
     pulse_history,
     rainflow_damage,
 )
-from locodyn.durability.parameters import Component
-from locodyn.durability.schema import validate
+from locodyn.fatigue.parameters import Component
+from locodyn.fatigue.schema import validate
 from locodyn.durability.spectra import rainflow_cycles
 
 

@@ -1,8 +1,8 @@
 """Durability data of a vehicle: its gear pair (ISO 6336 inputs) and its components' S–N curves.
 
-A durability parameter set is a TOML file; every number is ``{ value, units, source }``::
+These are tables of a vehicle description (:mod:`locodyn.vehicle.description`); every number is
+``{ value, units, source }``::
 
-    name = "eu07"
     [gear_pair]                       # ISO 6336 inputs, see GearPair
     pinion_teeth = { value = 18, units = "1", source = "..." }
     ...
@@ -16,24 +16,19 @@ A durability parameter set is a TOML file; every number is ``{ value, units, sou
     units = "Pa"
     slope = { value = 6.2, units = "1", source = "..." }
     ...
-
-The built-in set of a vehicle ``v`` is ``data/vehicles/v_durability.toml``.
 """
 
 from __future__ import annotations
 
 import math
 from functools import cached_property
-from importlib import resources
-from pathlib import Path
 from typing import Annotated, Literal
 
 import numpy as np
 from pydantic import Field, model_validator
 
 from . import iso6336
-from .errors import DurabilityError
-from .schema import Strict, measured, read_toml, validate
+from .schema import Strict, Value, measured
 from .sn import SNCurve
 
 Factor = measured("1")
@@ -101,6 +96,13 @@ class GearPair(Strict):
 
     def v(self, key: str) -> float:
         return getattr(self, key).value
+
+    def with_dynamic_factor(self, value: float, source: str) -> "GearPair":
+        """A copy with K_v = value [1]: 1 when the simulated loads carry the mesh dynamics already
+        (ISO 6336-1: K_v covers the internal dynamic load of the mesh, which a simulation with a
+        time-varying mesh stiffness computes)."""
+        factor = Value(value=float(value), units="1", source=source)
+        return self.model_copy(update={"dynamic_factor": factor})
 
     @cached_property
     def geometry(self) -> dict[str, float]:
@@ -228,21 +230,8 @@ class DurabilityParameters(Strict):
             raise ValueError(f"components {', '.join(needs)} need a [gear_pair] table")
         return self
 
-
-def builtin_durability_sets() -> dict[str, Path]:
-    """Names and files of the built-in durability sets (data/vehicles/<name>_durability.toml)."""
-    folder = resources.files("locodyn") / "data" / "vehicles"
-    return {p.name.removesuffix("_durability.toml"): Path(str(p))
-            for p in folder.iterdir() if p.name.endswith("_durability.toml")}
-
-
-def load_durability_parameters(source: str | Path) -> DurabilityParameters:
-    """A durability set from a built-in vehicle name ("eu07") or a TOML file."""
-    builtins = builtin_durability_sets()
-    path = builtins.get(str(source)) or Path(source)
-    if not path.is_file():
-        raise DurabilityError(
-            f"durability = {str(source)!r}: no such file and no built-in set of that name "
-            f"(built-in: {', '.join(sorted(builtins))})")
-    data = read_toml(path, "durability parameters")
-    return validate(DurabilityParameters, data, f"durability parameters {path}")
+    def with_dynamic_factor(self, value: float, source: str) -> "DurabilityParameters":
+        """The same data with the gear pair's K_v replaced (see :meth:`GearPair.with_dynamic_factor`)."""
+        if self.gear_pair is None:
+            return self
+        return self.model_copy(update={"gear_pair": self.gear_pair.with_dynamic_factor(value, source)})

@@ -27,7 +27,6 @@ import numpy as np
 from pydantic import model_validator
 
 from .schema import Strict, measured
-from .spectra import Cycles
 
 MEASURES = ("amplitude", "range")
 LEVEL_UNITS = ("Pa", "N m")
@@ -104,8 +103,9 @@ class SNCurve(Strict):
         """S at N cycles."""
         return level_at(cycles, *self._parameters())
 
-    def levels(self, cycles: Cycles) -> np.ndarray:
-        """The curve's S of each rainflow cycle: its amplitude (range/2) or its range."""
+    def levels(self, cycles) -> np.ndarray:
+        """The curve's S of each rainflow cycle (``durability.spectra.Cycles``): its amplitude
+        (range/2) or its range."""
         return cycles.amplitude if self.measure == "amplitude" else cycles.range
 
     def range_factor(self) -> float:
