@@ -445,6 +445,10 @@ def _attributes(simulation: Simulation, result) -> dict:
         "model": f"{scenario.model}, {scenario.drivetrain} drive train, {law} creep law with transient "
                  f"creepage",
         "drivetrain": scenario.drivetrain,
+        # 1: the gear-mesh stiffness varied at the tooth-pass frequency, so the mesh dynamics are
+        # in the loads (the ISO 6336 dynamic factor must not count them again)
+        "mesh_stiffness_variation": int(scenario.drivetrain == "flexible"
+                                        and scenario.drivetrain_options.mesh_stiffness_variation),
         "compile_time": simulation.compile_time,
         "state_count": system.state_count,
     }
@@ -480,7 +484,7 @@ def _outputs(simulation: Simulation) -> list:
     """The result variables kept (the scenario's output_variables, default all)."""
     outputs = simulation.system.outputs
     if simulation.scenario.output_variables:
-        outputs = [o for o in outputs if o.name in simulation.scenario.output_variables]
+        outputs = [o for o in outputs if o.variable in simulation.scenario.output_variables]
     return outputs
 
 

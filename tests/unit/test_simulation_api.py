@@ -70,3 +70,17 @@ def test_model_copy_is_checked_and_reaches_the_vehicle():
     assert worn.vehicle_description().per_instance("wheelset.radius")[2] == 0.6
     with pytest.raises(ValueError, match="'duration' = -1"):
         scenario.model_copy(update={"duration": -1.0})
+
+
+def test_the_results_record_whether_the_mesh_stiffness_varied(from_dict):
+    """The durability analysis reads this to rate the teeth with K_v = 1 (no double counting)."""
+    assert from_dict.attrs["mesh_stiffness_variation"] == 0
+    flexible = SHORT | {"duration": 0.02, "output_interval": 0.001, "drivetrain": "flexible",
+                        "drivetrain_options": {"mesh_stiffness_variation": True}}
+    ds = locodyn.run(flexible)
+    assert ds.attrs["mesh_stiffness_variation"] == 1 and ds.attrs["drivetrain"] == "flexible"
+
+
+def test_output_variables_keep_only_the_named_variables():
+    ds = locodyn.run(SHORT | {"duration": 0.05, "output_variables": ["speed", "gear_mesh_torque"]})
+    assert set(ds.data_vars) - {"wheel_radius"} == {"speed", "gear_mesh_torque"}
