@@ -1,8 +1,9 @@
 """Commands 'durability' and 'report' end to end (typer's CliRunner, in process).
 
 References: DESIGN §3 'Errors are for people' and §8 (bad input: exit 2, one message, nothing
-written); the brief's report requirements (one self-contained HTML page: every figure a data: URI,
-every section present, nothing fetched from a network), checked with Python's HTML parser.
+written); the report's requirements (one self-contained HTML page: every figure a data: URI, every
+section present, nothing fetched from a network), checked with Python's HTML parser, for a
+longitudinal run and for a real multibody run (the 3-D EU07 starting to notch at 36 km/h, 1.5 s).
 """
 
 from __future__ import annotations
@@ -15,7 +16,10 @@ import pytest
 import xarray as xr
 from typer.testing import CliRunner
 
+import locodyn
+from locodyn.analysis.running import running_evaluation
 from locodyn.cli import app
+from locodyn.plots import figures_for
 from locodyn.report import SECTIONS
 from locodyn.results import write_netcdf
 
@@ -110,7 +114,7 @@ def test_report_is_one_self_contained_page(results_file, tmp_path):
     result = invoke("report", results_file, "--out", target)
     assert result.exit_code == 0, result.output
     page, text = parse(target)
-    assert page.sections == [s for s in SECTIONS if s != "durability"]
+    assert page.sections == [s for s in SECTIONS if s not in ("durability", "safety")]
     assert page.outside == []
     assert "script" not in page.tags and "link" not in page.tags and "url(" not in text
     assert "http://" not in text.split("<section id=\"references\">")[0]
@@ -129,9 +133,10 @@ def test_report_with_durability_has_its_section_and_figures(results_file, duty_f
     result = invoke("report", results_file, "--out", target, "--durability", duty_file)
     assert result.exit_code == 0, result.output
     page, text = parse(target)
-    assert page.sections == list(SECTIONS)
+    assert page.sections == [s for s in SECTIONS if s != "safety"]
     assert page.outside == []
     assert "pinion_tooth_root" in text and "ASTM E1049" in text
+    assert "K_v = 1.2 for startup (the vehicle&#x27;s data)" in text
     assert len(page.images) >= 11
 
 
@@ -151,12 +156,12 @@ def test_results_without_the_needed_variables_are_refused_and_nothing_written(re
 def test_non_positive_slope_is_refused(results_file, tmp_path):
     from importlib import resources
 
-    text = (resources.files("locodyn") / "data" / "vehicles" / "eu07_durability.toml").read_text(encoding="utf-8")
+    text = (resources.files("locodyn") / "data" / "vehicles" / "eu07.toml").read_text(encoding="utf-8")
     bad = text.replace('slope = { value = 5.0, units = "1", source = "assumed: the shear slope',
                        'slope = { value = -5.0, units = "1", source = "assumed: the shear slope')
     assert bad != text
     (tmp_path / "bad_set.toml").write_text(bad, encoding="utf-8")
-    (tmp_path / "duty.toml").write_text(f'km_per_year = 1e5\ndamage_fraction = 0.5\ndurability = "bad_set.toml"\n'
+    (tmp_path / "duty.toml").write_text(f'km_per_year = 1e5\ndamage_fraction = 0.5\nvehicle = "bad_set.toml"\n'
                                         f'[[entries]]\nresults = "{results_file}"\nper_1000_km = 1.0\n', encoding="utf-8")
     message = refused(invoke("durability", tmp_path / "duty.toml", "--out", tmp_path / "out"))
     assert "'durability.hollow_shaft.curve.slope': value = -5.0: must be > 0" in message
@@ -181,3 +186,57 @@ def test_report_refuses_a_missing_file_and_a_non_html_target(results_file, tmp_p
     assert "duty file" in refused(invoke("report", results_file, "--out", tmp_path / "r.html",
                                          "--durability", tmp_path / "none.toml"))
     assert not (tmp_path / "r.html").exists() and not (tmp_path / "r.txt").exists()
+
+
+@pytest.fixture(scope="module")
+def multibody_file(tmp_path_factory, builtin_scenario):
+    """A real run of the 3-D EU07: 1.5 s from 36 km/h (15 m, enough for EN 14363's 2 m means),
+    the controller's first two positions; a multibody result with traction and gear-mesh torque."""
+    data = builtin_scenario("eu07-3d-startup")
+    data["duration"] = 1.5
+    data["start"] = {"speed": 10.0}
+    folder = tmp_path_factory.mktemp("multibody")
+    ds = locodyn.run(data)
+    path = write_netcdf(ds, folder / "eu07-3d.nc")
+    (folder / "duty.toml").write_text('km_per_year = 150000.0\ndamage_fraction = 0.5\n'
+                                      'reference_interval = 720000.0\n[[entries]]\n'
+                                      'results = "eu07-3d.nc"\nper_1000_km = 40.0\n', encoding="utf-8")
+    return path, ds
+
+
+def test_report_of_a_multibody_run_has_every_section_and_figure(multibody_file, tmp_path):
+    path, ds = multibody_file
+    target = tmp_path / "mb.html"
+    result = invoke("report", path, "--out", target, "--durability", path.parent / "duty.toml")
+    assert result.exit_code == 0, result.output
+    page, text = parse(target)
+    assert page.sections == list(SECTIONS)
+    assert page.outside == []
+    assert "script" not in page.tags and "link" not in page.tags and "url(" not in text
+    # every figure of the multibody run, then the three of the durability section, all embedded PNG
+    assert len(page.images) == len(figures_for(ds)) + 3
+    assert {"wheelset_lateral_displacement", "lateral_forces", "derailment_quotient"} <= set(figures_for(ds))
+    for uri in page.images:
+        assert uri.startswith("data:image/png;base64,")
+        assert base64.b64decode(uri.split(",", 1)[1])[:8] == PNG_MAGIC
+    assert "model = &quot;multibody&quot;" in text                        # the scenario's TOML text
+    assert "bodies.bogie_1.mass" in text and "gear_pair.dynamic_factor" in text  # 3-D and traction values
+    assert "1.000 s: position 1" in text                                 # the event log
+    assert "peak ΣY per wheelset" in text                                # the multibody summary
+    # the running-safety section: EN 14363 means of this run, against their limits
+    safety = running_evaluation(ds)["safety"]
+    section = text.split('<section id="safety">')[1].split("</section>")[0]
+    assert "Prud&#x27;homme limit [kN]" in section and "(Y/Q)2m" in section
+    assert f"{float(safety.track_shift_force_limit.sel(wheelset=1)) / 1e3:.3g}" in section
+    assert f"{float(safety.derailment_quotient_2m.sel(wheelset=1, side='left')):.3g}" in section
+    assert "EN 14363" in text.split('<section id="references">')[1]
+    # its durability: the traction description's data, the mesh torque of the 3-D run
+    assert "durability set eu07" in text and "pinion_tooth_root" in text
+
+
+def test_a_multibody_file_without_the_needed_variables_is_refused(multibody_file, tmp_path):
+    path, ds = multibody_file
+    write_netcdf(ds.drop_vars(["wheel_lateral_force", "contact_angle"]), tmp_path / "thin.nc")
+    message = refused(invoke("report", tmp_path / "thin.nc", "--out", tmp_path / "thin.html"))
+    assert "not a locodyn multibody results file: it lacks wheel_lateral_force, contact_angle" in message
+    assert not (tmp_path / "thin.html").exists()
