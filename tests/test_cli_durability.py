@@ -168,6 +168,28 @@ def test_non_positive_slope_is_refused(results_file, tmp_path):
     assert not (tmp_path / "out").exists()
 
 
+def test_a_bad_curve_in_a_scenarios_vehicle_stops_validate_and_run(tmp_path):
+    """The durability tables are part of the vehicle: checked before anything runs."""
+    from importlib import resources
+
+    text = (resources.files("locodyn") / "data" / "vehicles" / "eu07.toml").read_text(encoding="utf-8")
+    (tmp_path / "mine.toml").write_text(text.replace("slope = { value = 13.22,", "slope = { value = 0.0,", 1),
+                                        encoding="utf-8")
+    scenario = (resources.files("locodyn") / "data" / "scenarios" / "eu07-startup.toml").read_text(encoding="utf-8")
+    (tmp_path / "run.toml").write_text(scenario.replace('vehicle = "eu07"', 'vehicle = "mine.toml"'), encoding="utf-8")
+    for command in (("validate", tmp_path / "run.toml"), ("run", tmp_path / "run.toml", "--out", tmp_path / "r.nc")):
+        assert "'durability.pinion_flank.curve.slope': value = 0.0: must be > 0" in refused(invoke(*command))
+    assert not (tmp_path / "r.nc").exists()
+
+
+def test_a_vehicle_without_durability_data_is_named(results_file, tmp_path):
+    (tmp_path / "duty.toml").write_text(f'km_per_year = 1e5\ndamage_fraction = 0.5\nvehicle = "manchester-1"\n'
+                                        f'[[entries]]\nresults = "{results_file}"\nper_1000_km = 1.0\n', encoding="utf-8")
+    message = refused(invoke("durability", tmp_path / "duty.toml", "--out", tmp_path / "out"))
+    assert "'vehicle' = 'manchester-1': vehicle 'manchester-1'" in message and "no traction description" in message
+    assert not (tmp_path / "out").exists()
+
+
 @pytest.mark.parametrize("entry,message", [
     ('results = "nowhere.nc"\nper_1000_km = 1.0', "'entries[0].results' = 'nowhere.nc': no such file"),
     ('scenario = "nowhere.toml"\nper_1000_km = 1.0', "'entries[0].scenario' = 'nowhere.toml'"),
