@@ -41,7 +41,7 @@ def test_the_eu07_description_carries_its_gear_pair_and_curves():
     assert slope.value == 6.225 and slope.source.startswith("derived: 1/e with e = 0.4037")
     # every value is listed with its source, as the vehicle's other values
     sources = load_vehicle("eu07").sources
-    assert sources["gear_pair.dynamic_factor"].startswith("assumed: mesh-frequency dynamics")
+    assert sources["gear_pair.dynamic_factor"].startswith("assumed: for runs with a constant mesh stiffness")
     assert "durability.hollow_shaft.curve.knee_level" in sources
 
 
