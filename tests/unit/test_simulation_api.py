@@ -76,3 +76,12 @@ def test_output_variables_keep_only_the_named_results():
     """A scenario's output_variables select the result variables (the static ones stay)."""
     ds = locodyn.run({**SHORT, "output_variables": ["speed", "armature_current"]})
     assert set(ds.data_vars) == {"speed", "armature_current", "wheel_radius"}
+
+
+def test_the_results_record_whether_the_mesh_stiffness_varied(from_dict):
+    """The durability analysis reads this to rate the teeth with K_v = 1 (no double counting)."""
+    assert from_dict.attrs["mesh_stiffness_variation"] == 0
+    flexible = SHORT | {"duration": 0.02, "output_interval": 0.001, "drivetrain": "flexible",
+                        "drivetrain_options": {"mesh_stiffness_variation": True}}
+    ds = locodyn.run(flexible)
+    assert ds.attrs["mesh_stiffness_variation"] == 1 and ds.attrs["drivetrain"] == "flexible"
