@@ -6,7 +6,7 @@ Run:  python benchmarks/bench_analysis.py [--eu07] [--fresh-cache]
 Prints the time to prepare the linearisation (assembly, compiled code from the cache or compiled,
 the steady state at rest) separately, then after a warm-up: one linearisation + eigenvalues at
 30 m/s (target ≤ 1 s for the 3-D EU07), an eigenvalue sweep over 40 speeds 5…83 m/s (≤ 30 s), and
-one quasi-static curving point, R = 1200 m, 150 mm cant, 55 m/s (≤ 2 s). ``--fresh-cache``
+one quasi-static curving point, R = 1200 m, 150 mm cant, 55 m/s (the EU07: 33 m/s) (≤ 2 s). ``--fresh-cache``
 compiles into a new temporary numba cache, so the preparation time is a real compilation.
 """
 
@@ -27,8 +27,10 @@ from locodyn.analysis.curving import curving  # noqa: E402
 from locodyn.analysis.linear import prepare  # noqa: E402
 from locodyn.analysis.modes import eigen_sweep, modes_at  # noqa: E402
 
-SCENARIO = (Path(__file__).parent / "eu07-3d-straight.toml" if "--eu07" in sys.argv
+EU07 = "--eu07" in sys.argv
+SCENARIO = (Path(__file__).parent / "eu07-3d-straight.toml" if EU07
             else Path(__file__).parents[1] / "tests" / "data" / "manchester-straight.toml")
+CURVING_SPEED = 33.0 if EU07 else 55.0  # [m/s] the EU07's 120 km/h; it is built for 125 km/h
 
 
 def main():
@@ -46,10 +48,11 @@ def main():
     started = time.perf_counter()
     eigen_sweep(linearisation, speeds)
     print(f"eigenvalue sweep over {speeds.size} speeds: {time.perf_counter() - started:.2f} s")
-    curving(SCENARIO, [1200.0], [55.0], [0.15])  # warm-up
+    curving(SCENARIO, [1200.0], [CURVING_SPEED], [0.15])  # warm-up
     started = time.perf_counter()
-    curving(SCENARIO, [1200.0], [55.0], [0.15])
-    print(f"one curving point (R 1200 m, 150 mm, 55 m/s): {time.perf_counter() - started:.2f} s")
+    curving(SCENARIO, [1200.0], [CURVING_SPEED], [0.15])
+    print(f"one curving point (R 1200 m, 150 mm, {CURVING_SPEED:g} m/s): "
+          f"{time.perf_counter() - started:.2f} s")
 
 
 if __name__ == "__main__":
