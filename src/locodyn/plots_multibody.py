@@ -578,16 +578,24 @@ def plot_suspension(ds: xr.Dataset, group: str = "primary", deflection: bool = F
     shown = _shown(ds, name, units).sel(element=members)
     quantity = "deflection" if deflection else "force"
     what = f"Suspension, {group} elements: {ds[name].attrs.get('long_name', name)}, per axis"
-    fig, axes = _figure(ds, ds.sizes["axis"], what, height=2.4)
-    styles = ["-", "--", "-.", ":"]
-    for ax, axis in zip(axes, ds["axis"].values):
-        for k, (labels, curve, difference) in enumerate(coinciding_groups(shown.sel(axis=axis), "element")):
-            colour = f"C{members.index(str(labels[0])) % 10}"
+    panels = []
+    for axis in ds["axis"].values:
+        lines = []
+        for labels, curve, difference in coinciding_groups(shown.sel(axis=axis), "element"):
             text = ", ".join(str(x) for x in labels)
             if len(labels) > 1:
                 text += " (identical)" if difference == 0.0 else f" (coincide within {difference:.2g} {unit})"
+            lines.append((labels, curve, "\n".join(textwrap.wrap(text, 44))))
+        panels.append((axis, lines))
+    # each panel as tall as its legend beside it, so that the legends of many elements do not overlap
+    legend_lines = max(sum(label.count("\n") + 1 for _, _, label in lines) for _, lines in panels)
+    fig, axes = _figure(ds, ds.sizes["axis"], what, height=max(2.4, 0.19 * legend_lines + 0.3))
+    styles = ["-", "--", "-.", ":"]
+    for ax, (axis, lines) in zip(axes, panels):
+        for k, (labels, curve, label) in enumerate(lines):
+            colour = f"C{members.index(str(labels[0])) % 10}"
             ax.plot(ds.time, curve, color=colour, linestyle=styles[(k // 10) % len(styles)], linewidth=1.1,
-                    label="\n".join(textwrap.wrap(text, 44)))
+                    label=label)
         ax.set_ylabel(f"{quantity}, {axis}\n[{unit}]")
     return _finish(fig, axes, ds)
 
