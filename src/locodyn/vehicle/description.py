@@ -635,6 +635,21 @@ def apply_overrides(data: dict, overrides: dict) -> dict:
     return data
 
 
+def override_table(data: dict, name: str, top: str) -> tuple:
+    """The table holding the value a dotted override ``name`` names, and its last key; a missing
+    table on the way is an error naming it (``top``: what the description is called there)."""
+    parts = str(name).split(".")
+    table = data
+    for depth, part in enumerate(parts[:-1]):
+        if not isinstance(table, dict) or part not in table:
+            where = ".".join(parts[:depth]) or top
+            known = list(table) if isinstance(table, dict) else []
+            raise VehicleError(f"override '{name}': {where} has no '{part}'{suggestion(part, known)}"
+                               + (f" (has: {', '.join(known)})" if known else ""))
+        table = table[part]
+    return table, parts[-1]
+
+
 def _override_path(data: dict, name: str, new) -> None:
     """Replace a durability value by its path, e.g. 'durability.pinion_tooth_root.curve.slope'.
 
@@ -642,15 +657,7 @@ def _override_path(data: dict, name: str, new) -> None:
     the source "override: <name>"; a plain key (a component's ``load``, ``cycles`` …) takes its new text.
     """
     parts = name.split(".")
-    table = data
-    for depth, part in enumerate(parts[:-1]):
-        if not isinstance(table, dict) or part not in table:
-            where = ".".join(parts[:depth]) or "the vehicle"
-            known = list(table) if isinstance(table, dict) else []
-            raise VehicleError(f"override '{name}': {where} has no '{part}'{suggestion(part, known)}"
-                               + (f" (has: {', '.join(known)})" if known else ""))
-        table = table[part]
-    key = parts[-1]
+    table, key = override_table(data, name, "the vehicle")
     if not isinstance(table, dict) or key not in table or len(parts) < 2:
         known = list(table) if isinstance(table, dict) else []
         raise VehicleError(f"override '{name}': the vehicle has no value '{name}' to override"

@@ -43,7 +43,8 @@ from ..fatigue.errors import DurabilityError
 from ..mechanics.suspension import FORCE_LAWS, TORSION_LAWS
 from ..tomlfile import read_toml
 from ..validation import error_lines, suggestion
-from .description import DURABILITY_TABLES, SECTIONS, Value, Vehicle, VehicleError, canonical_units, load_vehicle, resolve_vehicle
+from .description import (DURABILITY_TABLES, SECTIONS, Value, Vehicle, VehicleError, canonical_units, load_vehicle,
+                          override_table, resolve_vehicle)
 
 BODY_TYPES = ("carbody", "bogie", "wheelset", "motor")
 MAX_FLOOR_POINTS = 16
@@ -384,16 +385,7 @@ def _apply(data: dict, overrides: dict) -> tuple[dict, dict]:
         if head in SECTIONS or head in DURABILITY_TABLES:
             traction[name] = new
             continue
-        parts = str(name).split(".")
-        table = data
-        for depth, part in enumerate(parts[:-1]):
-            if not isinstance(table, dict) or part not in table:
-                where = ".".join(parts[:depth]) or "the description"
-                known = list(table) if isinstance(table, dict) else []
-                raise VehicleError(f"override '{name}': {where} has no '{part}'{suggestion(part, known)}"
-                                   + (f" (has: {', '.join(known)})" if known else ""))
-            table = table[part]
-        key = parts[-1]
+        table, key = override_table(data, name, "the description")
         entry = table.get(key) if isinstance(table, dict) else None
         if not isinstance(entry, dict) or "value" not in entry:
             raise VehicleError(f"override '{name}': the vehicle has no value '{name}' to override")
