@@ -376,3 +376,16 @@ def test_failure_message_names_a_dynamic_state(small_step_budget):
     ds = locodyn.run(FAILING)
     assert ds.attrs["complete"] == 0
     assert "energy" not in ds.attrs["message"].split(";")[-1]
+
+
+def test_run_keeping_only_some_variables_writes_them_and_says_why_there_is_no_summary(tmp_path):
+    """A scenario's output_variables may leave out what the summary reads: the run still writes
+    the file (exit 0) and says so, instead of a traceback."""
+    scenario = tmp_path / "kept.toml"
+    scenario.write_text('duration = 1.0\noutput_variables = ["speed"]\n'
+                        '[program]\nmode = "table"\npositions = [[0.0, 5]]\n', encoding="utf-8")
+    result = invoke("run", scenario, "--out", tmp_path / "kept.nc", "--quiet")
+    assert result.exit_code == 0, result.output
+    assert "summary not printed: the results keep only output_variables = ['speed']" in result.output
+    with xr.open_dataset(tmp_path / "kept.nc") as ds:
+        assert "speed" in ds and "armature_current" not in ds

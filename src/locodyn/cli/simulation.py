@@ -47,7 +47,14 @@ def run(
     if written is None:
         fail("the run produced no results; nothing was written", code=1)
     with xr.open_dataset(written, engine="h5netcdf") as dataset:
-        typer.echo(format_summary(dataset))
+        try:
+            typer.echo(format_summary(dataset))
+        except (AttributeError, KeyError) as exc:  # a variable the summary reads was not kept
+            kept = simulation.scenario.output_variables
+            if not kept:
+                raise
+            typer.echo(f"summary not printed: the results keep only output_variables = {kept}, and the "
+                       f"summary needs more ({exc}); the file holds what was kept")
         attrs = dict(dataset.attrs)
         if simulation.scenario.model == "multibody":
             from ..analysis.running import format_running, running_evaluation
