@@ -123,8 +123,10 @@ def test_an_interrupt_while_starting_ends_without_a_traceback(tmp_path, scenario
     by the signal itself while the compiler back end holds it, which a shell reports as 130),
     nothing written."""
     target = tmp_path / "r.nc"
+    # as from a terminal: a test worker may run with SIGINT ignored, which a child would inherit
     process = subprocess.Popen([sys.executable, "-m", "locodyn", "run", str(scenario), "--out", str(target), "-q"],
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     time.sleep(1.0)
     process.send_signal(signal.SIGINT)
     out, err = process.communicate(timeout=120)
