@@ -137,6 +137,32 @@ def test_an_interrupt_while_starting_ends_without_a_traceback(tmp_path, scenario
     assert not target.exists()
 
 
+def test_sigterm_during_a_run_keeps_the_results_so_far_marked_incomplete(tmp_path):
+    """A batch system ending the job (SIGTERM) while the run streams its results: the file is
+    finished as an interrupted run (complete = 0, exit 130), no temporary file is left behind."""
+    scenario = tmp_path / "long.toml"
+    scenario.write_text(SHORT.replace("duration = 1.0", "duration = 20000.0"), encoding="utf-8")
+    target = tmp_path / "r.nc"
+    process = subprocess.Popen([sys.executable, "-m", "locodyn", "run", str(scenario), "--out", str(target), "-q"],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and process.poll() is None and not list(tmp_path.glob(".r.nc.*.part")):
+        time.sleep(0.05)
+    part = next(iter(tmp_path.glob(".r.nc.*.part")))
+    sizes = []  # empty, then the file with its first sample, then growing by chunks of rows
+    while time.monotonic() < deadline and process.poll() is None and len(set(sizes)) < 4:
+        sizes.append(part.stat().st_size)
+        time.sleep(0.05)
+    process.send_signal(signal.SIGTERM)
+    out, err = process.communicate(timeout=120)
+    assert process.returncode == 130, out + err
+    assert "Traceback" not in out + err
+    results = open_results(target)
+    assert results.attrs["complete"] == 0 and "interrupted" in results.attrs["message"]
+    assert 0.0 < float(results.time[-1]) < 20000.0
+    assert not list(tmp_path.glob("*.part")) and not list(tmp_path.glob(".*.part"))
+
+
 def test_leaving_the_safe_envelope_exits_with_3(tmp_path):
     """The overcurrent relay trips at standstill (tests/validation/test_protection.py): the run
     completes, says so, and exits 3 so a script notices."""
