@@ -24,6 +24,7 @@ from pathlib import Path
 import xarray as xr
 
 from . import __version__
+from .results import is_multibody
 
 
 class ReportError(ValueError):
@@ -31,9 +32,6 @@ class ReportError(ValueError):
 
 
 # variables the summary needs besides those of the figures
-SUMMARY_VARIABLES = ("distance", "macro_slip", "slip_velocity", "line_current", "coupler_force")
-MULTIBODY_SUMMARY_VARIABLES = ("speed", "distance", "wheel_vertical_force", "derailment_quotient",
-                               "contact_angle", "contact_force_normal")
 
 REFERENCES = {
     "duda2013": "S. Duda, Numerical modeling and simulating the dynamic interactions within the drive "
@@ -137,15 +135,34 @@ def _table(header, rows, numeric=(), widths=None) -> str:
 def check_results(ds: xr.Dataset, origin: str = "results") -> None:
     """Refuse a Dataset that lacks what the summary and the figures need."""
     from .plots import REQUIRED_FOR_MULTIBODY_PLOTS, REQUIRED_FOR_PLOTS
-    from .results import is_multibody
+    from .summary import missing_for_summary
 
-    if is_multibody(ds):
-        needed, what = (*REQUIRED_FOR_MULTIBODY_PLOTS, *MULTIBODY_SUMMARY_VARIABLES), "multibody "
-    else:
-        needed, what = (*REQUIRED_FOR_PLOTS, *SUMMARY_VARIABLES), ""
-    missing = [name for name in dict.fromkeys(needed) if name not in ds]
+    plots, what = (REQUIRED_FOR_MULTIBODY_PLOTS, "multibody ") if is_multibody(ds) else (REQUIRED_FOR_PLOTS, "")
+    missing = list(dict.fromkeys([name for name in plots if name not in ds] + missing_for_summary(ds)))
     if missing:
         raise ReportError(f"{origin} is not a locodyn {what}results file: it lacks {', '.join(missing)}")
+
+
+_TORQUE_LABELS = {"gear_mesh_torque": "peak gear-mesh torque", "coupling_torque": "peak coupling torque"}
+
+
+def _peak_torques(ds: xr.Dataset, names) -> list[tuple]:
+    """Summary rows of the drive-train torques the results have, largest magnitude [kN m]."""
+    return [(_TORQUE_LABELS[n], f"{float(abs(ds[n]).max()) / 1e3:.1f}", "kN m") for n in names if n in ds]
+
+
+def _run_table(s: dict, rows: list, warnings: list[str]) -> list[str]:
+    """The summary table's parts: an incomplete run and the given warnings in red, then the run's
+    time and speed, ``rows``, its wall time and real-time factor."""
+    parts = [f'<p class="warning">INCOMPLETE RUN: {_escape(s["message"])}</p>'] if not s["complete"] else []
+    parts += [f'<p class="warning">{_escape(w)}</p>' for w in warnings]
+    rows = [("simulated time", f"{s['simulated_time']:.2f}", "s"),
+            ("final speed", f"{s['final_speed'] * 3.6:.1f}", "km/h"),
+            *rows,
+            ("wall time", f"{s['wall_time']:.2f}", "s"),
+            ("real-time factor", f"{s['real_time_factor']:.3g}", "1")]
+    parts.append(_table(("quantity", "value", "units"), rows, numeric=(1,)))
+    return parts
 
 
 def _multibody_summary_section(ds: xr.Dataset) -> str:
@@ -153,8 +170,6 @@ def _multibody_summary_section(ds: xr.Dataset) -> str:
 
     s = summarize_multibody(ds)
     rows = [
-        ("simulated time", f"{s['simulated_time']:.2f}", "s"),
-        ("final speed", f"{s['final_speed'] * 3.6:.1f}", "km/h"),
         ("start position (arc length)", f"{s['start_position']:.0f}", "m"),
         ("final position (arc length)", f"{s['final_distance']:.0f}", "m"),
     ]
@@ -162,8 +177,7 @@ def _multibody_summary_section(ds: xr.Dataset) -> str:
         rows.append(("peak motor current", f"{s['peak_armature_current']:.0f}", "A"))
     if "peak_coupler_force" in s:
         rows.append(("peak coupler force", f"{s['peak_coupler_force'] / 1e3:.1f}", "kN"))
-    if "gear_mesh_torque" in ds:
-        rows.append(("peak gear-mesh torque", f"{float(abs(ds.gear_mesh_torque).max()) / 1e3:.1f}", "kN m"))
+    rows += _peak_torques(ds, ("gear_mesh_torque",))
     rows += [
         ("peak wheel Y (sampled, unfiltered)", f"{s['peak_wheel_lateral_force'] / 1e3:.1f}", "kN"),
         ("peak wheel Q", f"{s['peak_wheel_vertical_force'] / 1e3:.1f}", "kN"),
@@ -171,51 +185,32 @@ def _multibody_summary_section(ds: xr.Dataset) -> str:
         ("peak ΣY per wheelset", f"{s['peak_track_shift_force'] / 1e3:.1f}", "kN"),
         ("peak wheel unloading (of the start's wheel load)", f"{100 * s['peak_wheel_unloading']:.0f}", "%"),
         ("largest wheelset lateral displacement", f"{s['peak_lateral_displacement'] * 1e3:.1f}", "mm"),
-        ("wall time", f"{s['wall_time']:.2f}", "s"),
-        ("real-time factor", f"{s['real_time_factor']:.3g}", "1"),
     ]
-    parts = []
-    if not s["complete"]:
-        parts.append(f'<p class="warning">INCOMPLETE RUN: {_escape(s["message"])}</p>')
-    if s["envelope_violations"]:
-        parts.append('<p class="warning">Safe envelope left: ' + _escape("; ".join(s["envelope_violations"])) + "</p>")
-    parts.append(_table(("quantity", "value", "units"), rows, numeric=(1,)))
+    warnings = ["Safe envelope left: " + "; ".join(s["envelope_violations"])] if s["envelope_violations"] else []
+    parts = _run_table(s, rows, warnings)
     parts.append("<p>Flange contact: " + ("yes, a contact angle above 29° carried load." if s["flange_contact"]
                                            else "none (tread contact only).") + "</p>")
     return "".join(parts)
 
 
 def _summary_section(ds: xr.Dataset) -> str:
-    from .results import is_multibody
     from .summary import summarize
 
     if is_multibody(ds):
         return _multibody_summary_section(ds)
     s = summarize(ds)
     rows = [
-        ("simulated time", f"{s['simulated_time']:.2f}", "s"),
-        ("final speed", f"{s['final_speed'] * 3.6:.1f}", "km/h"),
         ("distance", f"{s['final_distance']:.0f}", "m"),
         ("peak motor current", f"{s['peak_armature_current']:.0f}", "A"),
         ("peak line current", f"{s['peak_line_current']:.0f}", "A"),
         ("peak tractive effort", f"{s['peak_tractive_effort'] / 1e3:.1f}", "kN"),
         ("peak coupler force", f"{s['peak_coupler_force'] / 1e3:.1f}", "kN"),
+        *_peak_torques(ds, ("gear_mesh_torque", "coupling_torque")),
         ("peak slip speed", f"{s['peak_slip_velocity']:.2f}", "m/s"),
-        ("wall time", f"{s['wall_time']:.2f}", "s"),
-        ("real-time factor", f"{s['real_time_factor']:.3g}", "1"),
     ]
-    if "gear_mesh_torque" in ds:
-        rows.insert(7, ("peak gear-mesh torque", f"{float(abs(ds.gear_mesh_torque).max()) / 1e3:.1f}", "kN m"))
-    if "coupling_torque" in ds:
-        rows.insert(8, ("peak coupling torque", f"{float(abs(ds.coupling_torque).max()) / 1e3:.1f}", "kN m"))
-    parts = []
-    if not s["complete"]:
-        parts.append(f'<p class="warning">INCOMPLETE RUN: {_escape(s["message"])}</p>')
     protection = [line for line in ds.attrs.get("events", "").splitlines()
                   if "overcurrent" in line or "maximum speed" in line]
-    if protection:
-        parts.append('<p class="warning">Protection acted: ' + _escape("; ".join(protection)) + "</p>")
-    parts.append(_table(("quantity", "value", "units"), rows, numeric=(1,)))
+    parts = _run_table(s, rows, ["Protection acted: " + "; ".join(protection)] if protection else [])
     if s["slipped"]:
         first = s["first_slip"]
         shares = ", ".join(f"wheelset {w}: {100 * v:.0f} %" for w, v in s["slip_time_fraction"].items() if v > 0)
@@ -352,8 +347,6 @@ def _durability_section(durability: xr.Dataset) -> str:
 
 
 def _references_section(ds: xr.Dataset, with_durability: bool) -> str:
-    from .results import is_multibody
-
     law = "polach-2005"
     try:
         law = tomllib.loads(ds.attrs.get("scenario", "")).get("rail", {}).get("creep_law", law)
@@ -378,8 +371,6 @@ TITLES = {"summary": "Summary", "scenario": "Scenario", "vehicle": "Vehicle para
 
 def build_report(ds: xr.Dataset, title: str = "", durability: xr.Dataset | None = None) -> str:
     """The HTML text of a run report of a results Dataset (and a durability analysis, if given)."""
-    from .results import is_multibody
-
     check_results(ds, title or "results")
     scenario = ds.attrs.get("scenario", "") or "(the run was given as data, not as a TOML file)"
     bodies = {

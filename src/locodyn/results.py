@@ -252,10 +252,12 @@ def run_vehicle(ds: xr.Dataset):
     """
     from .vehicle.description import load_vehicle
 
+    return load_vehicle(_vehicle_source(ds), overrides=run_scenario(ds).get("overrides") or None)
+
+
+def _vehicle_source(ds: xr.Dataset) -> str:
     source = ds.attrs.get("vehicle_file") or ds.attrs.get("vehicle", "eu07")
-    if not Path(source).is_file():
-        source = ds.attrs.get("vehicle", "eu07")
-    return load_vehicle(source, overrides=run_scenario(ds).get("overrides") or None)
+    return source if Path(source).is_file() else ds.attrs.get("vehicle", "eu07")
 
 
 def run_description(ds: xr.Dataset):
@@ -264,7 +266,4 @@ def run_description(ds: xr.Dataset):
     scenario's overrides applied; found as in :func:`run_vehicle`."""
     from .vehicle.multibody_description import load_any_vehicle
 
-    source = ds.attrs.get("vehicle_file") or ds.attrs.get("vehicle", "eu07")
-    if not Path(source).is_file():
-        source = ds.attrs.get("vehicle", "eu07")
-    return load_any_vehicle(source, overrides=run_scenario(ds).get("overrides") or None)
+    return load_any_vehicle(_vehicle_source(ds), overrides=run_scenario(ds).get("overrides") or None)

@@ -24,6 +24,22 @@ def _run_figures(ds: xr.Dataset) -> dict:
     }
 
 
+SUMMARY_VARIABLES = ("speed", "distance", "armature_current", "line_current", "contact_force_longitudinal",
+                     "macro_slip", "slip_velocity")
+"""What :func:`summarize` reads of a longitudinal run (the others it takes when they are there)."""
+MULTIBODY_SUMMARY_VARIABLES = ("speed", "distance", "wheel_vertical_force", "derailment_quotient",
+                               "contact_angle", "contact_force_normal", "wheel_lateral_force",
+                               "track_shift_force", "wheelset_lateral_displacement")
+"""What :func:`summarize_multibody` reads."""
+
+
+def missing_for_summary(ds: xr.Dataset) -> list[str]:
+    """The variables :func:`summarize` needs that the results lack (e.g. left out by the
+    scenario's output_variables)."""
+    needed = MULTIBODY_SUMMARY_VARIABLES if is_multibody(ds) else SUMMARY_VARIABLES
+    return [name for name in needed if name not in ds]
+
+
 FLANGE_ANGLE = 0.5
 """[rad] a contact angle above this (about 29°) is on the flange, not the tread."""
 

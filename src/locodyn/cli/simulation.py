@@ -25,7 +25,7 @@ def run(
     import xarray as xr
 
     from ..simulation import build, run_to_netcdf
-    from ..summary import format_summary
+    from ..summary import format_summary, missing_for_summary
 
     from ..scenario import load_scenario
 
@@ -47,14 +47,13 @@ def run(
     if written is None:
         fail("the run produced no results; nothing was written", code=1)
     with xr.open_dataset(written, engine="h5netcdf") as dataset:
-        try:
+        missing = missing_for_summary(dataset)
+        if missing:
+            typer.echo(f"summary not printed: the results keep only output_variables = "
+                       f"{simulation.scenario.output_variables}, and the summary needs {', '.join(missing)} "
+                       f"too; the file holds what was kept")
+        else:
             typer.echo(format_summary(dataset))
-        except (AttributeError, KeyError) as exc:  # a variable the summary reads was not kept
-            kept = simulation.scenario.output_variables
-            if not kept:
-                raise
-            typer.echo(f"summary not printed: the results keep only output_variables = {kept}, and the "
-                       f"summary needs more ({exc}); the file holds what was kept")
         attrs = dict(dataset.attrs)
         if simulation.scenario.model == "multibody":
             from ..analysis.running import format_running, running_evaluation
