@@ -307,8 +307,9 @@ def _fan_out(client, study, folder, calls, series, times, progress, address, wor
     with _Watchdog(client, futures, worker_timeout) as watchdog:
         for future in running:
             number = submitted.pop(future.key)
-            futures.pop(future.key, None)
             try:
+                # still in the watchdog's set: a result whose worker died before it was fetched is
+                # computed again, and without workers only the watchdog's cancel ends the wait
                 row = future.result()
             except CancelledError as exc:  # the scheduler or every worker is gone: no case can finish
                 raise SweepAborted(
@@ -318,6 +319,7 @@ def _fan_out(client, study, folder, calls, series, times, progress, address, wor
             except Exception as exc:  # noqa: BLE001 - e.g. the case killed its workers again and again
                 row = CaseRow(number, "failed", f"{type(exc).__name__}: {exc}", True, math.nan,
                               {call.name: math.nan for call in calls})
+            futures.pop(future.key, None)
             future.release()
             rows.append(row)
             failed += row.status != "complete"
