@@ -35,9 +35,25 @@ from .route import Route
 
 STOPPED_SPEED = 0.05
 """[m/s] below this the train counts as standing."""
+ROOT_TOLERANCE = 1e-6
+"""[m/s] a speed this close to an event's threshold is on it: far above the root finder's
+location error, far below any of the driver's bands."""
+
 STANDARD_GRAVITY = 9.80665
 HOLDING_TIME = 20.0
 """[s] a driver holding the speed on a falling grade takes back an overspeed over about this."""
+
+
+def _above(speed: float, threshold: float) -> bool:
+    """Whether the speed [m/s] has risen to the threshold: an event stops the integration on it,
+    to within the root finder's error on either side, and the decision there must see it crossed
+    (else the event, re-armed on its own root, would never fire again)."""
+    return speed > threshold - ROOT_TOLERANCE
+
+
+def _below(speed: float, threshold: float) -> bool:
+    """Whether the speed [m/s] has fallen to the threshold (see :func:`_above`)."""
+    return speed < threshold + ROOT_TOLERANCE
 
 
 class DriverAction(IntEnum):
@@ -204,7 +220,7 @@ class Driver:
         s = self.settings
         rear = front - self.train_length
         if self.finished:  # at or past the end: hold the train with the brake
-            return Command(DriverAction.STAND if speed < STOPPED_SPEED else DriverAction.BRAKE, 1.0,
+            return Command(DriverAction.STAND if _below(speed, STOPPED_SPEED) else DriverAction.BRAKE, 1.0,
                            speed_below=STOPPED_SPEED, look_at=t + s.look_interval)
         if self.action == DriverAction.STAND:
             return self._standing(t, front, speed)
@@ -216,9 +232,9 @@ class Driver:
                                   f"{limit_here * 3.6:.0f} km/h at {front:.0f} m"))
         if governing is not None and governing[2] in ("stop", "end"):
             position = governing[0]
-            if speed < STOPPED_SPEED and position - front < s.stop_tolerance + 50.0:
+            if _below(speed, STOPPED_SPEED) and position - front < s.stop_tolerance + 50.0:
                 return self._arrive(t, front, governing)
-            if speed < STOPPED_SPEED and self.action == DriverAction.BRAKE:
+            if _below(speed, STOPPED_SPEED) and self.action == DriverAction.BRAKE:
                 self.notes.append((t, f"stopped {position - front:.0f} m short of the "
                                       f"{governing[2]} at {position:.0f} m: draws up to it"))
                 self._set(t, DriverAction.COAST, "brake released to draw up")
@@ -235,14 +251,14 @@ class Driver:
         if self.action == DriverAction.BRAKE:
             # keep braking down to a stop; for a limit, until the speed is down to it
             release = limit_here - s.off_band if governing is None else governing[1] + s.off_band
-            if stopping or speed > release:
+            if stopping or not _below(speed, release):
                 return self._brake(t, front, speed, governing, release)
-        if speed > target + s.brake_band:
+        if _above(speed, target + s.brake_band):
             release = limit_here - s.off_band if governing is None else governing[1] + s.off_band
             return self._brake(t, front, speed, governing, release)
-        if speed > target - s.off_band:
+        if _above(speed, target - s.off_band):
             action = DriverAction.COAST
-        elif speed < target - s.on_band:
+        elif _below(speed, target - s.on_band):
             action = DriverAction.POWER
         else:
             action = self.action if self.action in (DriverAction.POWER, DriverAction.COAST) else DriverAction.COAST
@@ -281,7 +297,7 @@ class Driver:
         s = self.settings
         stopping = governing is not None and governing[2] in ("stop", "end")
         grade = self.grade_under(front - self.train_length, front)
-        if not stopping and speed <= release:
+        if not stopping and _below(speed, release):
             self._set(t, DriverAction.COAST, f"brake released at {speed * 3.6:.1f} km/h")
             return Command(DriverAction.COAST, speed_above=speed + s.brake_band,
                            speed_below=speed - s.on_band, look_at=t + s.look_interval)

@@ -88,3 +88,23 @@ def test_an_overrun_end_is_noted_and_the_train_held(route):
     command = driver.decide(900.0, 10040.0, 8.0)
     assert driver.finished and command.brake_level == 1.0
     assert any("overran the end at 10000 m by 40.0 m" in text for _, text in driver.notes)
+
+
+@pytest.mark.parametrize("side", [-1e-9, 1e-9])
+def test_a_decision_on_its_own_events_threshold_sees_it_crossed(route, side):
+    """An event stops the integration with the speed on the threshold it watches, to within the
+    root finder's error on either side. The decision there must take the crossing: a coasting
+    driver whose speed has fallen to target − on_band powers, a powering one at target − off_band
+    coasts, a braking one at the release speed releases. Otherwise the event, re-armed on its own
+    root, would never fire again (the root finder ignores a root it starts on)."""
+    driver = Driver(route, 400.0, SETTINGS)
+    driver.decide(0.0, 1000.0, 99.5 * KMH)  # coasting: above target − off_band
+    assert driver.action == DriverAction.COAST
+    power = driver.decide(10.0, 1200.0, 100 * KMH - SETTINGS.on_band + side)
+    assert power.action == DriverAction.POWER
+    cut = driver.decide(20.0, 1400.0, power.speed_above + side)
+    assert cut.action == DriverAction.COAST
+    brake = driver.decide(30.0, 1600.0, cut.speed_above + side)
+    assert brake.action == DriverAction.BRAKE
+    released = driver.decide(40.0, 1800.0, brake.speed_below + side)
+    assert released.action == DriverAction.COAST
