@@ -44,6 +44,43 @@ FLANGE_ANGLE = 0.5
 """[rad] a contact angle above this (about 29°) is on the flange, not the tread."""
 
 
+def _operation_figures(ds: xr.Dataset) -> dict:
+    """What the operation took and gave, in either model: in-train forces, energy from the line
+    (per km travelled), from the substations, into the brakes, and what did not go to plan."""
+    travelled = float(ds.distance[-1] - ds.distance[0])
+    return {
+        # in-train forces: every coupler of a train of vehicle groups, tension (+) and compression (-)
+        "peak_in_train_tension": _extreme(ds, "group_coupler_force", max),
+        "peak_in_train_compression": _extreme(ds, "group_coupler_force", min),
+        "line_energy": float(ds.line_energy[-1]) if "line_energy" in ds else 0.0,
+        "line_energy_per_km": (float(ds.line_energy[-1]) / (travelled / 1e3)
+                               if "line_energy" in ds and travelled > 1.0 else float("nan")),
+        "substation_energy": float(ds.substation_energy[-1]) if "substation_energy" in ds else None,
+        "brake_energy": float(ds.brake_loss[-1]) if "brake_loss" in ds else 0.0,
+        # while the train draws current (at position 0 the circuit is disconnected and shows 0 V)
+        "minimum_pantograph_voltage": (float(ds.line_voltage.where(np.abs(ds.line_current) > 1.0).min())
+                                       if "line_voltage" in ds else None),
+        "operation_notes": [v for v in ds.attrs.get("operation_notes", "").splitlines() if v],
+    }
+
+
+def _operation_lines(ds: xr.Dataset, s: dict) -> list[str]:
+    lines = []
+    if "group_coupler_force" in ds:
+        lines.append(f"in-train forces       {s['peak_in_train_tension'] / 1e3:8.1f} kN tension, "
+                     f"{-s['peak_in_train_compression'] / 1e3:.1f} kN compression (peaks)")
+    if s["line_energy"] or "brake_loss" in ds:
+        per_km = s["line_energy_per_km"]
+        lines.append(f"energy from the line  {s['line_energy'] / 3.6e6:8.1f} kWh"
+                     + (f" ({per_km / 3.6e6:.2f} kWh/km)" if np.isfinite(per_km) else ""))
+    if s["substation_energy"] is not None:
+        lines.append(f"from the substations  {s['substation_energy'] / 3.6e6:8.1f} kWh; lowest pantograph "
+                     f"voltage {s['minimum_pantograph_voltage']:.0f} V")
+    if "brake_loss" in ds:
+        lines.append(f"friction brake energy {s['brake_energy'] / 3.6e6:8.1f} kWh")
+    return lines + [f"operation             {line}" for line in s["operation_notes"]]
+
+
 def summarize_multibody(ds: xr.Dataset) -> dict:
     """Key figures of a multibody run (SI units): the largest wheel-rail forces and quotients as
     sampled (unfiltered; the EN 14363 evaluation filters and averages them), the wheelsets'
@@ -67,6 +104,10 @@ def summarize_multibody(ds: xr.Dataset) -> dict:
                                                float(ds.attrs.get("peak_armature_current", 0.0)))
     if "coupler_force" in ds:
         figures["peak_coupler_force"] = float(ds.coupler_force.max())
+    if "line_energy" in ds:  # a powered vehicle: what its operation took
+        figures.update(_operation_figures(ds))
+    if "route_position" in ds:
+        figures["final_route_position"] = float(ds.route_position[-1])
     return figures
 
 
@@ -91,18 +132,7 @@ def summarize(ds: xr.Dataset) -> dict:
                                  float(ds.attrs.get("peak_line_current", 0.0))),
         "peak_tractive_effort": float(effort.max()),
         "peak_coupler_force": float(ds.coupler_force.max()) if "coupler_force" in ds else 0.0,
-        # in-train forces: every coupler of a train of vehicle groups, tension (+) and compression (-)
-        "peak_in_train_tension": _extreme(ds, "group_coupler_force", max),
-        "peak_in_train_compression": _extreme(ds, "group_coupler_force", min),
-        "line_energy": float(ds.line_energy[-1]) if "line_energy" in ds else 0.0,
-        "line_energy_per_km": (float(ds.line_energy[-1]) / (float(ds.distance[-1]) / 1e3)
-                               if "line_energy" in ds and float(ds.distance[-1]) > 1.0 else float("nan")),
-        "substation_energy": float(ds.substation_energy[-1]) if "substation_energy" in ds else None,
-        "brake_energy": float(ds.brake_loss[-1]) if "brake_loss" in ds else 0.0,
-        # while the train draws current (at position 0 the circuit is disconnected and shows 0 V)
-        "minimum_pantograph_voltage": (float(ds.line_voltage.where(np.abs(ds.line_current) > 1.0).min())
-                                       if "line_voltage" in ds else None),
-        "operation_notes": [v for v in ds.attrs.get("operation_notes", "").splitlines() if v],
+        **_operation_figures(ds),
         "slipped": slipped,
         "first_slip": first,
         "slip_time_fraction": {int(w): float(slip.sel(wheelset=w).mean()) for w in ds.wheelset.values},
@@ -139,12 +169,16 @@ def format_multibody_summary(ds: xr.Dataset) -> str:
         f"simulated {s['simulated_time']:.2f} s"
         + ("" if s["complete"] else f"  INCOMPLETE: {s['message']}"),
         f"final speed           {s['final_speed'] * 3.6:8.1f} km/h at {s['final_distance']:.0f} m "
-        f"(started at {s['start_position']:.0f} m)",
+        f"(started at {s['start_position']:.0f} m)"
+        + (f"; the front at {s['final_route_position']:.0f} m of the route"
+           if "final_route_position" in s else ""),
     ]
     if "peak_armature_current" in s:
         lines.append(f"peak motor current    {s['peak_armature_current']:8.0f} A")
     if "peak_coupler_force" in s:
         lines.append(f"peak coupler force    {s['peak_coupler_force'] / 1e3:8.1f} kN")
+    if "line_energy" in s:
+        lines += _operation_lines(ds, s)
     lines += [
         f"peak wheel Y          {s['peak_wheel_lateral_force'] / 1e3:8.1f} kN   (sampled, unfiltered)",
         f"peak wheel Q          {s['peak_wheel_vertical_force'] / 1e3:8.1f} kN",
@@ -170,19 +204,7 @@ def format_summary(ds: xr.Dataset) -> str:
         f"peak tractive effort  {s['peak_tractive_effort'] / 1e3:8.1f} kN",
         f"peak coupler force    {s['peak_coupler_force'] / 1e3:8.1f} kN",
     ]
-    if "group_coupler_force" in ds:
-        lines.append(f"in-train forces       {s['peak_in_train_tension'] / 1e3:8.1f} kN tension, "
-                     f"{-s['peak_in_train_compression'] / 1e3:.1f} kN compression (peaks)")
-    if s["line_energy"] or "brake_loss" in ds:
-        per_km = s["line_energy_per_km"]
-        lines.append(f"energy from the line  {s['line_energy'] / 3.6e6:8.1f} kWh"
-                     + (f" ({per_km / 3.6e6:.2f} kWh/km)" if np.isfinite(per_km) else ""))
-    if s["substation_energy"] is not None:
-        lines.append(f"from the substations  {s['substation_energy'] / 3.6e6:8.1f} kWh; lowest pantograph "
-                     f"voltage {s['minimum_pantograph_voltage']:.0f} V")
-    if "brake_loss" in ds:
-        lines.append(f"friction brake energy {s['brake_energy'] / 3.6e6:8.1f} kWh")
-    lines += [f"operation             {line}" for line in s["operation_notes"]]
+    lines += _operation_lines(ds, s)
     if s["slipped"]:
         first = s["first_slip"]
         shares = ", ".join(
