@@ -30,7 +30,7 @@ from .tomlfile import read_toml
 from .traction.controller import AutomaticPlan, DriverPlan, TablePlan
 from .validation import error_lines, suggestion
 from .track.errors import TrackError
-from .track.schema import TrackDescription
+from .track.schema import Track, TrackDescription
 from .vehicle.description import Vehicle, VehicleError, load_vehicle, resolve_vehicle
 from .vehicle.multibody_description import MultibodyVehicle, is_multibody, load_multibody
 from .components.train_consist import MAX_GROUPS
@@ -432,10 +432,11 @@ class Start(_Section):
     controller off; the multibody vehicle starts in its equilibrium at that speed."""
     hold_speed: bool = False
     """Multibody: keep the speed constant (a test run at a set speed); the force that takes is
-    reported."""
+    reported. Not with a brake or a driver, which could not act."""
     position: Annotated[float, Field(ge=0.0)] | None = None
-    """Multibody: arc length of the carbody's centre on the track at t = 0 [m]; default the
-    vehicle's front half length plus 5 m past the track's start."""
+    """Multibody on a [track]: arc length of the carbody's centre at t = 0 [m]; default the
+    vehicle's front half length plus 5 m past the track's start (on a [route] the front starts
+    at route.start)."""
 
 
 class Scenario(_Section):
@@ -446,7 +447,7 @@ class Scenario(_Section):
     model: Literal["longitudinal", "multibody"] = "longitudinal"
     """The vehicle model: "longitudinal", the locomotive as one mass along a straight track with its
     wheelsets' rotation; "multibody", the 3-D vehicle (bodies, suspension, profile contact) on the
-    [track] (a multibody vehicle description, e.g. "eu07-3d")."""
+    [track] or a [route] (a multibody vehicle description, e.g. "eu07-3d")."""
     vehicle: str = "eu07"
     """A built-in vehicle description or a path to one (relative to the scenario file)."""
     overrides: dict[str, Any] = {}
@@ -460,7 +461,8 @@ class Scenario(_Section):
     program: Annotated[TableProgram | AutomaticProgram | DriverProgram, Field(discriminator="mode")] | None = None
     """The travel program (a vehicle with traction needs one)."""
     track: TrackDescription | None = None
-    """The track of a multibody run: alignment and irregularities (locodyn.track)."""
+    """The track of a multibody run: alignment and irregularities (locodyn.track); or give a
+    [route], whose alignment is then the (ideal) track."""
     start: Start = Start()
     """Initial speed (and, multibody, position and a held speed) of the run."""
     output_variables: list[str] = []
@@ -470,7 +472,8 @@ class Scenario(_Section):
     description: str = ""
     """What the scenario shows, in a sentence (kept in the results' attributes)."""
     route: RouteDescription | None = None
-    """The line run over: alignment (grade, curvature), speed limits, timetable stops."""
+    """The line run over: alignment (grade, curvature), speed limits, timetable stops; in the
+    multibody model also the track (ideal, without irregularities)."""
     brake: Brake = Brake()
     curve_resistance: bool = True
     """Röckl's curve resistance on a route's curves."""
@@ -523,13 +526,18 @@ class Scenario(_Section):
                 self._check_drive_trains(traction, folder)
         elif self.program is not None:
             raise ValueError(f"'program': vehicle {vehicle.name!r} has no traction to program")
+        if self.route is not None:
+            try:
+                self._route = load_route(self.route, folder)
+            except RouteError as exc:
+                raise ValueError(str(exc)) from None
+        self._vehicle = vehicle
         if self.model == "multibody":
             self._check_multibody(vehicle)
         else:
             if self.track is not None:
                 raise ValueError("'track': only for model = \"multibody\" (the longitudinal "
                                  "model runs on straight track at train.grade, or on a [route])")
-        self._vehicle = vehicle
         self._folder = None if folder is None else str(folder)
         self._check_operation(vehicle, folder)
         return self
@@ -540,30 +548,31 @@ class Scenario(_Section):
             return False
         return bool(self.program.brake_entries()) or isinstance(self.program, DriverProgram)
 
-    def _check_operation(self, vehicle: Vehicle, folder) -> None:
-        """The route loads and fits; a driver has a route; a brake the vehicle can apply. Routes,
-        brakes, a driver, a line supply and an initial speed are the longitudinal model's."""
+    def _check_operation(self, vehicle: Vehicle | MultibodyVehicle, folder) -> None:
+        """The route fits; a driver has a route; a brake the vehicle can apply. In the multibody
+        model a held speed leaves nothing for a brake or a driver to do."""
+        traction = self.traction_vehicle()
         if self.model == "multibody":
-            used = [key for key, on in (
-                ("route", self.route is not None),
-                ("line.supply", self.line.supply is not None),
-                ("program.mode", isinstance(self.program, DriverProgram)),
-                ("program.brake", self.braking()), ("train.type", self.train.type != "mixed"),
-                ("train.groups", self.train.groups != 1)) if on]
-            if used:
-                raise ValueError(f"'{used[0]}': only for model = \"longitudinal\" (a multibody run "
-                                 f"starts at start.speed on its [track], without brake or driver)")
-            return
-        for key, on in (("start.hold_speed", self.start.hold_speed),
-                        ("start.position", self.start.position is not None)):
-            if on:
-                raise ValueError(f"'{key}': only for model = \"multibody\" (the longitudinal model "
-                                 f"starts at start.speed at the route's start or at distance 0)")
-        if self.route is not None:
-            try:
-                self._route = load_route(self.route, folder)
-            except RouteError as exc:
-                raise ValueError(str(exc)) from None
+            if traction is None:
+                for key, on in (("route", self.route is not None),
+                                ("line.supply", self.line.supply is not None),
+                                ("train.mass", self.train.mass > 0.0)):
+                    if on:
+                        raise ValueError(f"'{key}': vehicle {vehicle.name!r} has no traction, so "
+                                         f"it runs alone at start.speed on a [track]; a route, a "
+                                         f"line supply and a train need a powered vehicle")
+            if self.start.hold_speed:
+                for key, on in (("program.mode", isinstance(self.program, DriverProgram)),
+                                ("program.brake", self.braking())):
+                    if on:
+                        raise ValueError(f"'{key}': start.hold_speed = true holds the speed, so "
+                                         f"a brake or a driver could not act; leave one out")
+        else:
+            for key, on in (("start.hold_speed", self.start.hold_speed),
+                            ("start.position", self.start.position is not None)):
+                if on:
+                    raise ValueError(f"'{key}': only for model = \"multibody\" (the longitudinal model "
+                                     f"starts at start.speed at the route's start or at distance 0)")
         supply = self.line.supply
         if supply is not None and self._route is not None:
             first, last = self._route.alignment.start, self._route.end
@@ -574,8 +583,8 @@ class Scenario(_Section):
                                      f"{first:g} m and {last:g} m")
         if isinstance(self.program, DriverProgram) and self.route is None:
             raise ValueError("'program.mode' = 'driver': the driver needs a [route] to drive")
-        if self.braking() and self.brake.locomotive and not vehicle.has("brake"):
-            raise ValueError(f"vehicle '{vehicle.name}' has no [brake] section, so its own brake "
+        if self.braking() and self.brake.locomotive and not traction.has("brake"):
+            raise ValueError(f"vehicle '{traction.name}' has no [brake] section, so its own brake "
                              "cannot be applied; add one to the description or set "
                              "brake.locomotive = false")
         if self.route is not None and self.start.speed > 0.0:
@@ -591,15 +600,23 @@ class Scenario(_Section):
         return self._route if self._route is not None else load_route(self.route, self.folder())
 
     def _check_multibody(self, vehicle: MultibodyVehicle) -> None:
-        if self.track is None:
+        if self.route is not None and self.track is not None:
+            raise ValueError("'track': with a [route] the multibody vehicle runs on the route's "
+                             "alignment; give the line once, as a [route] or as a [track]")
+        if self.route is None and self.track is None:
             raise ValueError("'track': model = \"multibody\" runs on a track; give a [track] "
-                             "section (elements, irregularities)")
+                             "section (elements, irregularities) or a [route]")
+        if self.route is not None and self.start.position is not None:
+            raise ValueError("'start.position': on a [route] the locomotive's front starts at "
+                             "route.start; give that instead")
         if self.train.grade != 0.0:
             raise ValueError(f"'train.grade' = {self.train.grade}: in model = \"multibody\" the "
                              f"grade is the track's (its elements' grade)")
         if self.drivetrain == "flexible" and self.start.speed > 0.0:
             raise ValueError(f"'start.speed' = {self.start.speed}: a flexible drive train starts from "
                              f"standstill (its modal states have no rolling equilibrium yet)")
+        if self.route is not None:
+            return  # the track lookup holds the route's ends beyond them, as the longitudinal model
         alignment = self.track.alignment()
         length = alignment.end - alignment.start
         reach = vehicle_reach(vehicle)
@@ -610,8 +627,32 @@ class Scenario(_Section):
                 f"{reach[1]:.2f} m behind the carbody's centre) must stand on the track "
                 f"[{alignment.start:g}, {alignment.end:g}] m ({length:g} m long)")
 
+    def alignment(self):
+        """The multibody run's alignment: the [track]'s, or the [route]'s."""
+        if self.route is not None:
+            return self.route_description().alignment
+        return self.track.alignment()
+
+    def multibody_track(self):
+        """The multibody run's built track: the [track] (with its irregularities), or the
+        [route]'s alignment as an ideal track."""
+        if self.route is not None:
+            return Track(self.route_description().alignment, None)
+        return self.track.build(self.folder())
+
+    def front_offset(self) -> float:
+        """[m] how far the locomotive's front is ahead of the carbody's centre (multibody): half
+        its length over buffers (body.length of its traction), else the wheelsets' reach."""
+        traction = self.traction_vehicle()
+        if traction is not None and traction.has("body.length"):
+            return 0.5 * float(traction["body.length"])
+        return vehicle_reach(self.vehicle_description())[0]
+
     def start_position(self) -> float:
-        """Arc length of the carbody's centre at t = 0 [m] (multibody)."""
+        """Arc length of the carbody's centre at t = 0 [m] (multibody): on a route, the front at
+        route.start."""
+        if self.route is not None:
+            return self.route_description().start - self.front_offset()
         if self.start.position is not None:
             return self.start.position
         return self.track.alignment().start + vehicle_reach(self.vehicle_description())[0] + 5.0

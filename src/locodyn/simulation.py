@@ -152,9 +152,9 @@ def driver_settings(scenario: Scenario, train: TrainData | None, brakes: BrakeSe
     if program.response_time is not None:
         response = program.response_time
     else:
-        length = locomotive_length(scenario.vehicle_description()) + (train.length if train else 0.0)
+        length = locomotive_length(scenario.traction_vehicle()) + (train.length if train else 0.0)
         filling = (brakes.train.application_time if brakes.train is not None
-                   else scenario.vehicle_description()["brake.application_time"])
+                   else scenario.traction_vehicle()["brake.application_time"])
         # the pipe's propagation to the rear, then the cylinder to 63 % (one time constant)
         response = length / brakes.service_speed + application_time_constant(filling)
     kmh = 1.0 / 3.6
@@ -173,7 +173,7 @@ def full_service_table(scenario: Scenario, train: TrainData | None, brakes: Brak
     """((speed [m/s], deceleration [m/s²] at each of BRAKE_LEVELS), ...) as the driver reckons it on
     level track: every block's friction at the speed and its force (Karwatzki), or the pads', and
     the running resistance, over the train's mass with the locomotive's rotating parts."""
-    vehicle = scenario.vehicle_description()
+    vehicle = scenario.traction_vehicle()
     ratio = [w / p for w, p in zip(vehicle.per_instance("drive.gear_teeth_wheel"),
                                    vehicle.per_instance("drive.gear_teeth_pinion"))]
     rotating = sum((j + e * i * i * m) / r ** 2 for j, e, i, m, r in zip(
@@ -224,7 +224,7 @@ def operation(scenario: Scenario) -> Operation | None:
     brakes = brake_setup(scenario)
     light_engine = None
     if train.type == "light-engine":
-        vehicle = scenario.vehicle_description()
+        vehicle = scenario.traction_vehicle()
         engine = train_data("light_engine")
         light_engine = davis_1926_coefficients(vehicle["body.mass"], vehicle.count("wheelset"),
                                                engine["davis_linear"], engine["davis_air"],
@@ -232,7 +232,7 @@ def operation(scenario: Scenario) -> Operation | None:
     return Operation(
         line_voltage=scenario.line.voltage,
         grade=(train.grade / 1000.0 if scenario.model == "longitudinal"
-               else float(scenario.track.alignment().grade(scenario.start_position()))),
+               else _grade_at_start(scenario)),
         train=consist,
         static_friction=scenario.rail.polach_parameters()["static_friction"],
         creep_law=law,
@@ -251,6 +251,14 @@ def operation(scenario: Scenario) -> Operation | None:
         else None,
         light_engine_resistance=light_engine,
     )
+
+
+def _grade_at_start(scenario: Scenario) -> float:
+    """[1] the multibody track's grade under the carbody's centre at t = 0 (the alignment's end
+    grade where the vehicle starts beyond it, as the track lookup holds it)."""
+    alignment = scenario.alignment()
+    position = min(max(scenario.start_position(), alignment.start), alignment.end)
+    return float(alignment.grade(position))
 
 
 @dataclass
@@ -309,9 +317,9 @@ def build(scenario="eu07-startup", overrides: dict | None = None, extend=None) -
 def track_run(scenario: Scenario) -> TrackRun:
     """What the multibody model needs of a scenario: the packed track, the start, the traction's
     operation (or the rail's friction and creep law for an unpowered vehicle)."""
-    track = scenario.track.build(scenario.folder())
+    track = scenario.multibody_track()
     law, settings = scenario.rail.creep_settings()
-    return TrackRun(track=track.pack(), start=scenario.start_position(),
+    return TrackRun(track=track.pack(), start=scenario.start_position(), front=scenario.front_offset(),
                     initial_speed=scenario.start.speed, hold_speed=scenario.start.hold_speed,
                     operation=operation(scenario),
                     static_friction=scenario.rail.polach_parameters()["static_friction"],

@@ -18,6 +18,8 @@ import locodyn
 from locodyn.mechanics.braking import application_time_constant
 from locodyn.vehicle.trains import train_data
 
+from energy_balance import BALANCE_TOLERANCE, balance_residual
+
 G = 9.80665
 KMH = 1 / 3.6
 LBF_PER_SHORT_TON = 4.4482216152605 / 907.18474 * 1.0  # [N/kg] 1 lbf per short ton of mass
@@ -32,17 +34,6 @@ def davis_1926(speed, vehicle_mass, axles, linear, air, area_m2):
     v = speed / MPH
     area = area_m2 / 0.09290304
     return LBF_PER_SHORT_TON * (1.3 + 29.0 / w + linear * v + air * area * v * v / (w * axles))
-
-
-def balance_residual(ds, sinks, upstream="line_energy") -> float:
-    """Largest change over the run of (energy in − every sink and store), relative to the largest
-    energy of the run: it must stay constant (its start holds the initial kinetic energy)."""
-    residual = ds[upstream].values - sum(ds[name].values for name in sinks)
-    scale = max(float(ds[upstream].values[-1]), float(ds.kinetic_energy.values.max()))
-    return float(np.abs(residual - residual[0]).max()) / scale
-
-
-BALANCE_TOLERANCE = 1e-4  # the accumulators are integrated to rtol 1e-6 with 100·rtol·scale atol
 
 
 # --- service duty -------------------------------------------------------------------------------

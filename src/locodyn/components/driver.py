@@ -91,11 +91,14 @@ def status(t, y, dydt, s, p, l, x, d):
 @dataclass(frozen=True)
 class DriverSetup:
     """Plain data of the driver: a :class:`~locodyn.operation.Driver` for a route, or a
-    program's brake entries ((t [s], level [1], emergency), ...); body: the locomotive's label."""
+    program's brake entries ((t [s], level [1], emergency), ...); body: the label of the
+    instance whose first state is the locomotive's distance [m] and state ``speed_state`` its
+    speed [m/s]."""
 
     body: str
     driver: Driver | None = None
     brake_entries: tuple = ()
+    speed_state: int = 1
 
 
 class DriverHybrid(Hybrid):
@@ -109,7 +112,8 @@ class DriverHybrid(Hybrid):
         self.driver = self.setup.driver
         self.row = instance.row
         body = system.find(self.setup.body)
-        self.body_state = body.state_offset  # distance, then speed
+        self.distance_state = body.state_offset
+        self.speed_state = body.state_offset + self.setup.speed_state
         self.entries = list(self.setup.brake_entries)
         self.look_at = math.inf
         self.level = 0.0
@@ -134,7 +138,7 @@ class DriverHybrid(Hybrid):
         self.tables.p[self.row, P.brake_demand] = self.level
 
     def _state(self, y):
-        return float(y[self.body_state]), float(y[self.body_state + 1])
+        return float(y[self.distance_state]), float(y[self.speed_state])
 
     # --- route driving -------------------------------------------------------------------------
     def _decide(self, t, y) -> None:

@@ -391,7 +391,7 @@ def build_longitudinal(vehicle: Vehicle, operation: Operation) -> SystemBuilder:
         "carbody_centre_of_gravity_height": vehicle["body.carbody_centre_of_gravity_height"],
         "pivot_distance": vehicle["body.bogie_pivot_distance"], "wheelbase": vehicle["body.bogie_wheelbase"],
     }, data=np.zeros(2))
-    route = _route_parts(operation.route) if operation.route is not None else None
+    route = route_parts(operation.route) if operation.route is not None else None
     train = add_train(b, operation, flows, stores, vehicle, route)
     davis = operation.light_engine_resistance or (
         vehicle["running_resistance.a"], vehicle["running_resistance.b"], vehicle["running_resistance.c"])
@@ -436,19 +436,9 @@ def build_longitudinal(vehicle: Vehicle, operation: Operation) -> SystemBuilder:
         b.connect(train, "locomotive_speed", (body, "speed"))
         b.connect(train, "locomotive_distance", (body, "distance"))
         b.connect(train, "locomotive_force", (body, "external_force"))
-    if operation.brakes is not None:
-        _add_brakes(b, vehicle, operation, train, by_wheelset, body, flows)
-    if operation.driver is not None or operation.brake_entries:
-        _add_driver(b, vehicle, operation, body)
-    if route is not None:
-        status = b.add(route_status.KIND, "route", {
-            "route_start": route.start, "locomotive_length": locomotive_length(vehicle),
-            "packed_size": route.packed.size,
-        }, data=route_status.route_data(route.route.limit_starts, route.route.limits, route.packed))
-        b.connect(status, "distance", (body, "distance"))
-    if operation.supply is not None:
-        circuit = next(i for i in b.instances if i.kind is traction_circuit.KIND)
-        _add_supply(b, operation, circuit, body)
+    add_operating_parts(b, vehicle, operation, train, by_wheelset, flows, route, body=body,
+                        speed_state=1, speed=(body, "speed"), distance=(body, "distance"),
+                        front=route.start if route is not None else 0.0)
     return b
 
 
@@ -489,7 +479,7 @@ class RouteParts:
         return float(body_on_route(self.packed, self.integrals, front, length, np.zeros(WORKSPACE))[2])
 
 
-def _route_parts(route: Route) -> RouteParts:
+def route_parts(route: Route) -> RouteParts:
     packed = route.packed()
     return RouteParts(route, packed, elevation_integrals(packed))
 
@@ -501,11 +491,13 @@ def _uses_consist(operation: Operation) -> bool:
 
 
 def add_train(b: SystemBuilder, operation: Operation, flows: dict, stores: dict,
-              vehicle: Vehicle | None = None, route: RouteParts | None = None):
+              vehicle: Vehicle | None = None, route: RouteParts | None = None,
+              front: float | None = None):
     """The trailing train, if the operation has one, with its energy terms connected; the caller
     connects it to the locomotive (speed, distance, force). One mass (``trailing_train``), or
     groups of vehicles on couplers (``train_consist``) when the operation has groups, a route or
-    a brake (then ``vehicle`` gives the locomotive's length)."""
+    a brake (then ``vehicle`` gives the locomotive's length). front: the chainage [m] of the
+    locomotive's front at its distance 0 (default the route's start)."""
     if operation.train is None or not operation.train.mass > 0.0:
         return None
     t = operation.train
@@ -528,7 +520,8 @@ def add_train(b: SystemBuilder, operation: Operation, flows: dict, stores: dict,
             group = t.length / t.groups
             reference = np.mean([route.mean_elevation(route.start - loco - k * group, group)
                                  for k in range(t.groups)])
-            parameters |= {"route": 1.0, "route_start": route.start, "packed_size": route.packed.size,
+            parameters |= {"route": 1.0, "route_start": route.start if front is None else front,
+                           "packed_size": route.packed.size,
                            "curve_resistance": float(operation.curve_resistance),
                            "elevation_reference": float(reference)}
             data = route.blob
@@ -543,7 +536,29 @@ def add_train(b: SystemBuilder, operation: Operation, flows: dict, stores: dict,
     return train
 
 
-def _add_brakes(b, vehicle, operation, train, by_wheelset, body, flows) -> None:
+def add_operating_parts(b: SystemBuilder, vehicle: Vehicle, operation: Operation, train, by_wheelset: dict,
+                        flows: dict, route: RouteParts | None, *, body, speed_state: int, speed: tuple,
+                        distance: tuple, front: float) -> None:
+    """What the operation adds to either model: the brakes, the driver, the route's status and the
+    line supply. body: the instance whose first state is the locomotive's distance [m], and
+    its state speed_state the speed [m/s]; speed, distance: their signals; front: the chainage
+    [m] of the locomotive's front at distance 0."""
+    if operation.brakes is not None:
+        _add_brakes(b, vehicle, operation, train, by_wheelset, speed, flows)
+    if operation.driver is not None or operation.brake_entries:
+        _add_driver(b, vehicle, operation, body, speed_state, speed, distance, front)
+    if route is not None:
+        status = b.add(route_status.KIND, "route", {
+            "route_start": front, "locomotive_length": locomotive_length(vehicle),
+            "packed_size": route.packed.size,
+        }, data=route_status.route_data(route.route.limit_starts, route.route.limits, route.packed))
+        b.connect(status, "distance", distance)
+    if operation.supply is not None:
+        circuit = next(i for i in b.instances if i.kind is traction_circuit.KIND)
+        _add_supply(b, operation, circuit, distance, front)
+
+
+def _add_brakes(b, vehicle, operation, train, by_wheelset, speed, flows) -> None:
     """The locomotive's brake on each wheelset and the train's on each of its groups."""
     brakes = operation.brakes
     if brakes.locomotive:
@@ -569,7 +584,7 @@ def _add_brakes(b, vehicle, operation, train, by_wheelset, body, flows) -> None:
                 "minimum_speed": 1.0, "vent_time_constant": vehicle["brake.vent_time_constant"],
             }, coords={"wheelset": w}, extra=unit)
             b.connect(brake, "wheelset_angular_speed", (wheelset, "wheelset_angular_speed"))
-            b.connect(brake, "vehicle_speed", (body, "speed"))
+            b.connect(brake, "vehicle_speed", speed)
             b.connect(brake, "brake_loss", (flows["brake_loss"], "power"))
             b.connect(wheelset, "brake_torque", (brake, "brake_torque"))
     if brakes.train is not None and train is not None:
@@ -593,7 +608,7 @@ def _add_brakes(b, vehicle, operation, train, by_wheelset, body, flows) -> None:
         b.connect(train, "brake_force", *[(brake, "brake_force", k) for k in range(t.groups)])
 
 
-def _add_driver(b, vehicle, operation, body) -> None:
+def _add_driver(b, vehicle, operation, body, speed_state, speed, distance, front) -> None:
     loco = locomotive_length(vehicle)
     train_length = operation.train.length if operation.train is not None else 0.0
     settings = operation.driver
@@ -601,28 +616,28 @@ def _add_driver(b, vehicle, operation, body) -> None:
     if settings is not None:
         route_driver = Driver(operation.route, loco + train_length, settings)
     hands = b.add(driver.KIND, "driver", {
-        "route_start": operation.route.start if operation.route is not None else 0.0,
+        "route_start": front,
         "train_length": loco + train_length, "locomotive_length": loco,
         "planned_deceleration": settings.planned_deceleration if settings else 1.0,
         "response_time": settings.response_time if settings else 0.0,
-    }, extra=driver.DriverSetup("locomotive", route_driver, tuple(operation.brake_entries)))
-    b.connect(hands, "speed", (body, "speed"))
-    b.connect(hands, "distance", (body, "distance"))
+    }, extra=driver.DriverSetup(body.label, route_driver, tuple(operation.brake_entries),
+                                speed_state=speed_state))
+    b.connect(hands, "speed", speed)
+    b.connect(hands, "distance", distance)
 
 
-def _add_supply(b, operation, circuit, body) -> None:
+def _add_supply(b, operation, circuit, distance, front) -> None:
     supply = operation.supply
     line = b.add(line_supply.KIND, "line supply", {
         "voltage": supply.voltage, "internal_resistance": supply.internal_resistance,
         "resistance_per_metre": supply.resistance_per_metre, "substations": len(supply.substations),
-        "route_start": operation.route.start if operation.route is not None else 0.0,
-        "pantograph_offset": supply.pantograph_offset,
+        "route_start": front, "pantograph_offset": supply.pantograph_offset,
     }, data=np.asarray(supply.substations, float))
     flows = {name: b.add(energy.FLOW_KIND, name, entries={"energy": [(name, "J", long)]})
              for name, long in SUPPLY_FLOWS.items()}
     circuit.parameters["voltage_from_signal"] = 1.0
     b.connect(line, "line_current", (circuit, "line_current"))
-    b.connect(line, "distance", (body, "distance"))
+    b.connect(line, "distance", distance)
     b.connect(line, "substation_power", (flows["substation_energy"], "power"))
     b.connect(line, "supply_loss", (flows["supply_loss"], "power"))
     b.connect(circuit, "pantograph_voltage", (line, "pantograph_voltage"))

@@ -35,7 +35,17 @@ from ..system.assembler import SystemBuilder
 from ..track.lookup import LEFT_LATERAL, LEFT_VERTICAL, RIGHT_LATERAL, RIGHT_VERTICAL, TRACK_OUTPUTS, track_at
 from .contact_tables import wheelset_table
 from .description import VehicleError
-from .longitudinal import CREEP_SPEED, ENERGY_FLOWS, ENERGY_STORES, Operation, add_traction, add_train, energy_terms
+from .longitudinal import (
+    CREEP_SPEED,
+    ENERGY_FLOWS,
+    ENERGY_STORES,
+    Operation,
+    add_operating_parts,
+    add_traction,
+    add_train,
+    energy_terms,
+    route_parts,
+)
 from .multibody_description import AXES, MultibodyVehicle, quantity
 
 MULTIBODY_FLOWS = {
@@ -49,12 +59,14 @@ MULTIBODY_FLOWS = {
 @dataclass(frozen=True)
 class TrackRun:
     """What the multibody model needs of the scenario besides the traction's :class:`Operation`:
-    the packed track (``locodyn.track.pack_track``), the carbody's start arc length [m], the
-    initial speed [m/s], whether the speed is held, and for an unpowered vehicle the friction
-    and creep law (else the operation's)."""
+    the packed track (``locodyn.track.pack_track``), the carbody's start arc length [m], how far
+    the locomotive's front is ahead of the carbody's centre [m] (where a route, a driver and the
+    pantograph place it), the initial speed [m/s], whether the speed is held, and for an
+    unpowered vehicle the friction and creep law (else the operation's)."""
 
     track: np.ndarray
     start: float = 0.0
+    front: float = 0.0
     initial_speed: float = 0.0
     hold_speed: bool = False
     operation: Operation | None = None
@@ -190,20 +202,28 @@ def build_multibody(vehicle: MultibodyVehicle, run: TrackRun) -> SystemBuilder:
 
     mass = vehicle.total_mass()
     resistance = schema.running_resistance
+    davis = (_v(resistance.a, "1"), _v(resistance.b, "s/m"), _v(resistance.c, "s^2/m^2"))
+    if operation is not None and operation.light_engine_resistance is not None:
+        davis = operation.light_engine_resistance
     drag = b.add(running_resistance.KIND, "vehicle resistance", {
-        "mass": mass, "coefficient_a": _v(resistance.a, "1"), "coefficient_b": _v(resistance.b, "s/m"),
-        "coefficient_c": _v(resistance.c, "s^2/m^2"), "grade": 0.0, "creep_speed": CREEP_SPEED,
-    })  # the grade acts on every body through the track; the resistance is Davis' alone
-    b.connect(drag, "speed", (reference, "frame", 1))
-    b.connect(drag, "distance", (reference, "frame", 0))
+        "mass": mass, "coefficient_a": davis[0], "coefficient_b": davis[1],
+        "coefficient_c": davis[2], "grade": 0.0, "creep_speed": CREEP_SPEED,
+    })  # the grade acts on every body through the track, and so do curves; the resistance is Davis' alone
+    speed, distance = (reference, "frame", 1), (reference, "frame", 0)
+    b.connect(drag, "speed", speed)
+    b.connect(drag, "distance", distance)
     b.connect(drag, "force", (reference, "force", 0))
     b.connect(drag, "work", (flows["running_resistance_work"], "power"))
     if operation is not None:
-        train = add_train(b, operation, flows, stores)
+        route = route_parts(operation.route) if operation.route is not None else None
+        train = add_train(b, operation, flows, stores, traction, route, front=run.front)
         if train is not None:
-            b.connect(train, "locomotive_speed", (reference, "frame", 1))
-            b.connect(train, "locomotive_distance", (reference, "frame", 0))
+            b.connect(train, "locomotive_speed", speed)
+            b.connect(train, "locomotive_distance", distance)
             b.connect(train, "locomotive_force", (reference, "force", 0))
+        # the carbody's arc length is its centre's chainage: the front is run.front ahead of it
+        add_operating_parts(b, traction, operation, train, rotations, flows, route, body=reference,
+                            speed_state=6, speed=speed, distance=distance, front=run.front)
     return b
 
 
@@ -353,6 +373,14 @@ def steady_state_problem(system, run: TrackRun):
                 equations.append(o + 1)
                 scales.append(1e-3)
                 rate_scales.append(1e-3)
+        elif kind == "train_consist":
+            groups = instance.count("groups")
+            y0[o + groups:o + 2 * groups] = run.initial_speed
+            if rolling:  # each coupler stretched to pull the groups behind it
+                unknowns += range(o, o + groups)
+                equations += range(o + groups, o + 2 * groups)
+                scales += [1e-3] * groups
+                rate_scales += [1e-3] * groups
         elif kind == "flexible_drive" and rolling:
             raise VehicleError("a multibody run from a start speed with flexible drives is not "
                                "available: start from standstill, or use drivetrain = \"rigid\"")
