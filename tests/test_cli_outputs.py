@@ -145,14 +145,18 @@ def test_sigterm_during_a_run_keeps_the_results_so_far_marked_incomplete(tmp_pat
     target = tmp_path / "r.nc"
     process = subprocess.Popen([sys.executable, "-m", "locodyn", "run", str(scenario), "--out", str(target), "-q"],
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 120
+    # the deadline only guards against a hang: on a loaded machine compiling takes minutes
+    deadline = time.monotonic() + 600
     while time.monotonic() < deadline and process.poll() is None and not list(tmp_path.glob(".r.nc.*.part")):
         time.sleep(0.05)
     part = next(iter(tmp_path.glob(".r.nc.*.part")))
-    sizes = []  # empty, then the file with its first sample, then growing by chunks of rows
-    while time.monotonic() < deadline and process.poll() is None and len(set(sizes)) < 4:
-        sizes.append(part.stat().st_size)
+    # empty, then the file with its first sample (about 1.3 MB), then growing by chunks of 20000
+    # rows (about 21 MB each): past 5 MB it holds samples beyond the first
+    size = 0
+    while time.monotonic() < deadline and process.poll() is None and size < 5e6:
+        size = part.stat().st_size
         time.sleep(0.05)
+    assert size >= 5e6, f"the results file did not grow before the deadline ({size} bytes)"
     process.send_signal(signal.SIGTERM)
     out, err = process.communicate(timeout=120)
     assert process.returncode == 130, out + err
