@@ -9,7 +9,10 @@ vibration, the series-motor coupling and adhesion interact; the relays see the r
 Data blob per instance: the packed model (``ReducedDrivetrain.pack()``), then work room for its
 inputs (motor torque, left and right contact force) and its outputs. The wheel speeds do not
 depend on the inputs (the static correction acts on displacement outputs only), so they are
-evaluated with zero inputs before the motor torque is known.
+evaluated from the output rows C_q, C_v alone before the motor torque is known; the rigid
+rotation's motor speed, which the relays watch, is a stage of its own, so the event function
+evaluates nothing else of the drive. The energies feed only the results and are evaluated with
+the outputs.
 
 A friction brake's torque T on the wheelset enters as T/(2r) added to each wheel's contact-force
 input: the same torque about the axle, as the tangential force of a tread brake block at the rim
@@ -20,11 +23,10 @@ bearing forces; the torsional loads are exact).
 from numba import njit
 
 from ..drivetrain.reduced_rhs import (
+    packed_offsets,
     reduced_drivetrain_energy,
-    reduced_drivetrain_loss_power,
-    reduced_drivetrain_output,
     reduced_drivetrain_outputs,
-    reduced_drivetrain_rhs,
+    reduced_drivetrain_rates,
 )
 from .base import Kind, Output, Parameter, Port, State, Stage, kind_columns
 from .ports import DRIVE_OUTPUTS, DRIVE_PORTS
@@ -57,29 +59,58 @@ P, L, _ = kind_columns(PARAMETERS, PORTS, uses_data=True)
 
 
 @njit(cache=True)
+def rigid_speed(t, y, dydt, s, p, l, x, d):
+    """The rigid rotation's motor speed [rad/s] (what the relays see)."""
+    for i in range(p.shape[0]):
+        s[l[i, L.motor_speed_rigid]] = y[x[i] + int(p[i, P.modes])] * p[i, P.speed_ratio]
+
+
+@njit(cache=True)
+def _velocity_output(y, first, m, packed, o_cq, o_cv, index):
+    """Output ``index`` of the reduced model that has no input or friction feedthrough (a
+    speed): C_q η + C_v η̇, summed as :func:`reduced_drivetrain_output` sums it."""
+    value = 0.0
+    row_q = o_cq + index * m
+    row_v = o_cv + index * m
+    for j in range(m):
+        value += packed[row_q + j] * y[first + j] + packed[row_v + j] * y[first + m + j]
+    return value
+
+
+@njit(cache=True)
 def speeds(t, y, dydt, s, p, l, x, d):
-    """Rotor and wheel speeds (they do not depend on the inputs: evaluated with none)."""
+    """Rotor and wheel speeds (they do not depend on the inputs: the speed rows have no
+    feedthrough, which :func:`check_speed_rows` verifies when the instance is made)."""
     for i in range(p.shape[0]):
         m = int(p[i, P.modes])
-        n_in = int(p[i, P.inputs])
-        n_out = int(p[i, P.outputs])
         o = int(l[i, L.data])
-        packed = d[o:o + int(p[i, P.packed_size])]
-        inputs = d[o + int(p[i, P.packed_size]):o + int(p[i, P.packed_size]) + n_in]
-        for k in range(n_in):
-            inputs[k] = 0.0
-        q = y[x[i]:x[i] + m]
-        qd = y[x[i] + m:x[i] + 2 * m]
-        rotor = reduced_drivetrain_output(q, qd, inputs, packed, int(p[i, P.output_rotor]))
-        left = reduced_drivetrain_output(q, qd, inputs, packed, int(p[i, P.output_wheel_left]))
-        right = reduced_drivetrain_output(q, qd, inputs, packed, int(p[i, P.output_wheel_right]))
+        offsets = packed_offsets(m, int(p[i, P.inputs]), int(p[i, P.outputs]))
+        o_cq = o + offsets[3]
+        o_cv = o + offsets[4]
+        rotor = _velocity_output(y, x[i], m, d, o_cq, o_cv, int(p[i, P.output_rotor]))
+        left = _velocity_output(y, x[i], m, d, o_cq, o_cv, int(p[i, P.output_wheel_left]))
+        right = _velocity_output(y, x[i], m, d, o_cq, o_cv, int(p[i, P.output_wheel_right]))
         s[l[i, L.motor_speed]] = rotor
-        s[l[i, L.motor_speed_rigid]] = qd[0] * p[i, P.speed_ratio]
         s[l[i, L.wheel_angular_speed]] = left
         s[l[i, L.wheel_angular_speed] + 1] = right
         s[l[i, L.wheel_speed]] = left * p[i, P.wheel_radius]
         s[l[i, L.wheel_speed] + 1] = right * p[i, P.wheel_radius]
         s[l[i, L.wheelset_angular_speed]] = 0.5 * (left + right)
+
+
+def check_speed_rows(model, rows) -> None:
+    """The speed outputs (rotor, wheels) must not depend on the inputs or on the tooth friction,
+    as :func:`speeds` evaluates them from the modal states alone."""
+    import numpy as np
+
+    from ..drivetrain.reduced_rhs import unpack
+
+    arrays = unpack(np.asarray(model, float))
+    for row in rows:
+        if (np.any(arrays["output_feedthrough"][row] != 0.0)
+                or np.any(arrays["friction_feedthrough"][row] != 0.0)):
+            raise ValueError(f"flexible_drive: output {row} (a speed) has an input or friction "
+                             f"feedthrough; the speed stage evaluates it from the modal states only")
 
 
 @njit(cache=True)
@@ -96,7 +127,7 @@ def _inputs(i, s, p, l, d):
 @njit(cache=True)
 def rates(t, y, dydt, s, p, l, x, d):
     """Modal rates under the motor torque and the two contact forces; the drive's losses
-    (modal damping and tooth friction) and its kinetic and strain energy."""
+    (modal damping and tooth friction), the mesh state evaluated once for both."""
     for i in range(p.shape[0]):
         m = int(p[i, P.modes])
         o = int(l[i, L.data])
@@ -106,16 +137,13 @@ def rates(t, y, dydt, s, p, l, x, d):
         qd = y[x[i] + m:x[i] + 2 * m]
         for k in range(m):
             dydt[x[i] + k] = qd[k]
-        reduced_drivetrain_rhs(q, qd, inputs, packed, dydt[x[i] + m:x[i] + 2 * m])
-        s[l[i, L.gear_loss]] += reduced_drivetrain_loss_power(q, qd, inputs, packed)
-        kinetic, elastic = reduced_drivetrain_energy(q, qd, inputs, packed)
-        s[l[i, L.kinetic_energy]] += kinetic
-        s[l[i, L.elastic_energy]] += elastic
+        s[l[i, L.gear_loss]] += reduced_drivetrain_rates(q, qd, inputs, packed, dydt[x[i] + m:x[i] + 2 * m])
 
 
 @njit(cache=True)
 def outputs(t, y, dydt, s, p, l, x, d):
-    """Every output of the reduced model (pair torques and forces), for the results."""
+    """Every output of the reduced model (pair torques and forces) and the drive's kinetic and
+    strain energy, for the results."""
     for i in range(p.shape[0]):
         m = int(p[i, P.modes])
         o = int(l[i, L.data])
@@ -132,6 +160,9 @@ def outputs(t, y, dydt, s, p, l, x, d):
         s[l[i, L.pinion_torque]] = values[int(p[i, P.output_pinion])]
         coupling = int(p[i, P.output_coupling])
         s[l[i, L.coupling_torque]] = values[coupling] if coupling >= 0 else 0.0
+        kinetic, elastic = reduced_drivetrain_energy(y[x[i]:x[i] + m], y[x[i] + m:x[i] + 2 * m], inputs, packed)
+        s[l[i, L.kinetic_energy]] += kinetic
+        s[l[i, L.elastic_energy]] += elastic
 
 
 KIND = Kind(
@@ -142,17 +173,18 @@ KIND = Kind(
     ports=PORTS,
     uses_data=True,
     stages=(
-        Stage("speeds", speeds, writes=("motor_speed", "motor_speed_rigid", "wheel_speed",
-                                        "wheel_angular_speed", "wheelset_angular_speed"),
+        Stage("rigid_speed", rigid_speed, writes=("motor_speed_rigid",), rates=(),
+              depends={"motor_speed_rigid": ("modal_velocity",)}),
+        Stage("speeds", speeds, writes=("motor_speed", "wheel_speed", "wheel_angular_speed",
+                                        "wheelset_angular_speed"),
               rates=(), depends={port: ("modal_velocity",) for port in (
-                  "motor_speed", "motor_speed_rigid", "wheel_speed", "wheel_angular_speed",
-                  "wheelset_angular_speed")}),
+                  "motor_speed", "wheel_speed", "wheel_angular_speed", "wheelset_angular_speed")}),
         Stage("rates", rates, reads=("motor_torque", "contact_force", "brake_torque"),
-              writes=("gear_loss", "kinetic_energy", "elastic_energy"),
+              writes=("gear_loss",),
               depends={"rate:modal_displacement": ("modal_velocity",)}),
         Stage("outputs", outputs, reads=("motor_torque", "contact_force", "brake_torque"),
               writes=("drivetrain_output", "gear_mesh_torque", "pinion_torque", "coupling_torque",
-                      "reaction_moment"),
+                      "reaction_moment", "kinetic_energy", "elastic_energy"),
               role="output"),
     ),
     outputs=DRIVE_OUTPUTS + (

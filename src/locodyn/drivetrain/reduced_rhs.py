@@ -145,11 +145,37 @@ def reduced_drivetrain_rhs(q, qd, inputs, params, qdd):
     order of ``ReducedDrivetrain.input_names``, e.g. motor torque [N·m], left and right contact
     force [N]); params: the packed vector. No allocation; callable from other numba functions.
     """
+    _linear_rates(q, qd, inputs, params, qdd)
+    if _rates_need_mesh(params):
+        _add_mesh_rates(q, qd, inputs, params, qdd, _mesh_state(q, qd, inputs, params))
+
+
+@njit(cache=True)
+def reduced_drivetrain_rates(q, qd, inputs, params, qdd):
+    """η̈ into ``qdd`` as :func:`reduced_drivetrain_rhs` does, and the loss power [W] as
+    :func:`reduced_drivetrain_loss_power` returns it, the mesh state evaluated once for both
+    (the same values: the same operations in the same order)."""
+    _linear_rates(q, qd, inputs, params, qdd)
+    loss = _modal_loss(qd, params)
+    mesh_rates = _rates_need_mesh(params)
+    mesh_loss = _loss_needs_mesh(params)
+    if mesh_rates or mesh_loss:
+        state = _mesh_state(q, qd, inputs, params)
+        if mesh_rates:
+            _add_mesh_rates(q, qd, inputs, params, qdd, state)
+        if mesh_loss:
+            loss = _add_mesh_loss(params, loss, state)
+    return loss
+
+
+@njit(cache=True)
+def _linear_rates(q, qd, inputs, params, qdd):
+    """−Λ η − D η̇ + G u into ``qdd``."""
     m = int(params[1])
     n_in = int(params[2])
     n_out = int(params[3])
     o = _offsets(m, n_in, n_out)
-    o_lambda, o_damping, o_input, o_gm, o_wp, o_wg, o_inverse_mass = o[0], o[1], o[2], o[8], o[9], o[10], o[11]
+    o_lambda, o_damping, o_input = o[0], o[1], o[2]
     diagonal = params[11] != 0.0
     for i in range(m):
         acc = -params[o_lambda + i] * q[i]
@@ -163,11 +189,29 @@ def reduced_drivetrain_rhs(q, qd, inputs, params, qdd):
         for j in range(n_in):
             acc += params[row + j] * inputs[j]
         qdd[i] = acc
+
+
+@njit(cache=True)
+def _rates_need_mesh(params):
+    """Whether the accelerations have mesh terms beyond Λ, D and G (backlash, stiffness
+    variation or tooth friction)."""
+    return params[12] != 0.0 and (params[4] != 0.0 or params[16] != 0.0 or params[13] != 0.0)
+
+
+@njit(cache=True)
+def _loss_needs_mesh(params):
+    """Whether the loss power has mesh terms beyond D (backlash or tooth friction)."""
+    return params[12] != 0.0 and (params[4] != 0.0 or params[13] != 0.0)
+
+
+@njit(cache=True)
+def _add_mesh_rates(q, qd, inputs, params, qdd, state):
+    """The mesh terms of η̈ added into ``qdd``, given the mesh state of :func:`_mesh_state`."""
+    m = int(params[1])
+    o = _offsets(m, int(params[2]), int(params[3]))
+    o_gm, o_wp, o_wg, o_inverse_mass = o[8], o[9], o[10], o[11]
     nonlinear = params[4] != 0.0 or params[16] != 0.0
-    if params[12] == 0.0 or not (nonlinear or params[13] != 0.0):
-        return
-    force, friction_pinion, friction_gear, delta, rate, deflection, _, slope, _, _ = _mesh_state(
-        q, qd, inputs, params)
+    force, friction_pinion, friction_gear, delta, rate, deflection, _, slope, _, _ = state
     correction = 0.0
     potential = 0.0
     if nonlinear:  # (the reduction sets s_f = 0 here: ψ carries the mesh's compliance)
@@ -259,10 +303,17 @@ def reduced_drivetrain_loss_power(q, qd, inputs, params):
     With :func:`reduced_drivetrain_energy`, d/dt(kinetic + elastic) = input power − loss power
     (exact without static correction).
     """
+    loss = _modal_loss(qd, params)
+    if not _loss_needs_mesh(params):
+        return loss
+    return _add_mesh_loss(params, loss, _mesh_state(q, qd, inputs, params))
+
+
+@njit(cache=True)
+def _modal_loss(qd, params):
+    """η̇ᵀ diag(μ) D η̇ [W], the modal damping's dissipation."""
     m = int(params[1])
-    n_in = int(params[2])
-    n_out = int(params[3])
-    o = _offsets(m, n_in, n_out)
+    o = _offsets(m, int(params[2]), int(params[3]))
     o_damping, o_inverse_mass = o[1], o[11]
     diagonal = params[11] != 0.0
     loss = 0.0
@@ -275,10 +326,13 @@ def reduced_drivetrain_loss_power(q, qd, inputs, params):
             for j in range(m):
                 force += params[row + j] * qd[j]
         loss += qd[i] * force / params[o_inverse_mass + i]
-    if params[12] == 0.0 or (params[4] == 0.0 and params[13] == 0.0):
-        return loss
-    force, friction_pinion, friction_gear, delta, rate, deflection, stiffness, _, pinion_speed, gear_speed = \
-        _mesh_state(q, qd, inputs, params)
+    return loss
+
+
+@njit(cache=True)
+def _add_mesh_loss(params, loss, state):
+    """``loss`` [W] with the mesh's part added, given the mesh state of :func:`_mesh_state`."""
+    force, friction_pinion, friction_gear, delta, rate, deflection, stiffness, _, pinion_speed, gear_speed = state
     if params[4] != 0.0:  # the dead zone's damping, beyond the linear damper already in D
         loss += rate * (force - stiffness * deflection) - params[7] * rate * rate
     return loss - friction_pinion * pinion_speed - friction_gear * gear_speed

@@ -693,6 +693,8 @@ def _drive(b: SystemBuilder, vehicle: Vehicle, operation: Operation, wheelset: i
     names = reduced.output_names
     entries = [None if name in ("gear_mesh_torque", "coupling_torque", "gear_mesh_pinion_torque") else
                (name, reduced.output_units[k], reduced.output_long_names[k]) for k, name in enumerate(names)]
+    flexible_drive.check_speed_rows(packed, [reduced.output_index(name) for name in (
+        "rotor_angular_speed", "wheel_left_angular_speed", "wheel_right_angular_speed")])
     return b.add(flexible_drive.KIND, label, {
         "modes": reduced.mode_count, "inputs": n_in, "outputs": n_out, "packed_size": packed.size,
         "output_rotor": reduced.output_index("rotor_angular_speed"),
