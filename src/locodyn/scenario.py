@@ -539,7 +539,7 @@ class Scenario(_Section):
                 raise ValueError("'track': only for model = \"multibody\" (the longitudinal "
                                  "model runs on straight track at train.grade, or on a [route])")
         self._folder = None if folder is None else str(folder)
-        self._check_operation(vehicle, folder)
+        self._check_operation(vehicle)
         return self
 
     def braking(self) -> bool:
@@ -548,7 +548,7 @@ class Scenario(_Section):
             return False
         return bool(self.program.brake_entries()) or isinstance(self.program, DriverProgram)
 
-    def _check_operation(self, vehicle: Vehicle | MultibodyVehicle, folder) -> None:
+    def _check_operation(self, vehicle: Vehicle | MultibodyVehicle) -> None:
         """The route fits; a driver has a route; a brake the vehicle can apply. In the multibody
         model a held speed leaves nothing for a brake or a driver to do."""
         traction = self.traction_vehicle()
