@@ -20,6 +20,7 @@ input: the same torque about the axle, as the tangential force of a tread brake 
 bearing forces; the torsional loads are exact).
 """
 
+import numpy as np
 from numba import njit
 
 from ..drivetrain.reduced_rhs import (
@@ -27,6 +28,7 @@ from ..drivetrain.reduced_rhs import (
     reduced_drivetrain_energy,
     reduced_drivetrain_outputs,
     reduced_drivetrain_rates,
+    unpack,
 )
 from .base import Kind, Output, Parameter, Port, State, Stage, kind_columns
 from .ports import DRIVE_OUTPUTS, DRIVE_PORTS
@@ -101,10 +103,6 @@ def speeds(t, y, dydt, s, p, l, x, d):
 def check_speed_rows(model, rows) -> None:
     """The speed outputs (rotor, wheels) must not depend on the inputs or on the tooth friction,
     as :func:`speeds` evaluates them from the modal states alone."""
-    import numpy as np
-
-    from ..drivetrain.reduced_rhs import unpack
-
     arrays = unpack(np.asarray(model, float))
     for row in rows:
         if (np.any(arrays["output_feedthrough"][row] != 0.0)
