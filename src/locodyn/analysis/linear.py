@@ -26,7 +26,8 @@ import numpy as np
 
 from ..simulation import HybridDispatch, Simulation, build, resolve_scenario, track_run
 from ..solver.segments import integrate
-from ..solver.equilibrium import EquilibriumError, steady_state
+from ..solver.equilibrium import EquilibriumError, newton_steady_state, steady_state
+from ..components import wheelset_contact
 from ..vehicle.multibody import rail_irregularities, steady_state_problem
 from ._checks import checked
 from .errors import EvaluationError
@@ -34,7 +35,8 @@ from .errors import EvaluationError
 __all__ = ["LinearModel", "Linearisation", "dynamic_states", "jacobian_step_study", "prepare"]
 
 RAMP_START, RAMP_STEPS = 5.0, 6  # [m/s], speeds of a continuation ramp
-SETTLE_TIME = 4.0  # [s] of motion from a poor first guess before the steady-state solve
+SETTLE_TIMES = (0.25, 0.25, 0.5, 1.0, 2.0)  # [s] of motion in turn, from a poor first guess
+SETTLE_RTOL = 1e-4  # the settling's path needs no accuracy: Newton's method gives the state
 CENTRAL_STEP = 1e-6  # relative to each state's typical scale (study: jacobian_step_study)
 
 
@@ -95,6 +97,34 @@ class Linearisation:
                                      if i.kind.name == "rigid_body" and i.parameters["reference"] > 0.5)
         self._spin = np.array([i.state_offset for i in self.system.instances
                                if i.kind.name in ("rigid_drive", "wheelset_rotation")], dtype=np.int64)
+        self._creep = np.array([j for i in self.system.instances if i.kind.name == "wheelset_contact"
+                                for j in range(i.state_offset, i.state_offset + 3 * wheelset_contact.POINTS)],
+                               dtype=np.int64)
+        # the bodies' rates relative to their track frames: zero in a steady state
+        self._relative_rates = np.array([i.state_offset + 6 + c for i in self.system.instances
+                                         if i.kind.name == "rigid_body" for c in range(6)
+                                         if not (c == 0 and i.parameters["reference"] > 0.5)],
+                                        dtype=np.int64)
+
+    def newton(self, speed: float, first: np.ndarray) -> np.ndarray:
+        """The steady state at ``speed`` [m/s] by Newton's method from ``first`` (the whole state
+        vector; its speed and spins are set to ``speed``, its bodies' relative rates to zero),
+        with the contacts' creep states eliminated
+        (:func:`~locodyn.solver.equilibrium.newton_steady_state`). Raises EquilibriumError."""
+        speed = float(speed)
+        system, compiled = self.system, self.simulation.compiled
+        y0, unknowns, equations, scales, rate_scales = steady_state_problem(
+            system, replace(self.run, initial_speed=speed))
+        guess = np.array(first, dtype=float)
+        if guess[self._reference_speed] > 0.0:
+            guess[self._spin] *= speed / guess[self._reference_speed]
+        else:
+            guess[self._spin] = y0[self._spin]
+        guess[self._reference_speed] = speed
+        guess[self._relative_rates] = 0.0
+        return newton_steady_state(compiled.rhs, compiled.jacobian, self.simulation.userdata, guess,
+                                   unknowns, equations, scales, rate_scales, eliminated=self._creep,
+                                   describe=system.describe_state)
 
     def steady(self, speed: float, ramp: bool = True) -> np.ndarray:
         """The steady state [SI per state] at ``speed`` [m/s] (> 0) on the ideal track."""
@@ -127,27 +157,49 @@ class Linearisation:
                     y = None
             if y is None and not ramp:
                 raise EquilibriumError(f"no steady state found at {speed:g} m/s")
-            if y is None:  # let the motion settle from the rest state, rolling, then solve from there
+            if y is None:  # let the motion settle from the rest state, rolling
                 first = self.simulation.initial.copy()
                 first[self._spin] = y0[self._spin]
                 first[self._reference_speed] = speed
-                try:
-                    y = solve(self._settle(first))
-                except EquilibriumError as exc:
-                    raise EquilibriumError(f"at {speed:g} m/s: {exc}") from None
+                y = self.settled(speed, first)
         self._guess = y
         return y
 
-    def _settle(self, y0: np.ndarray) -> np.ndarray:
+    def settled(self, speed: float, first: np.ndarray) -> np.ndarray:
+        """The steady state at ``speed`` [m/s] by Newton's method (:meth:`newton`) from where
+        the motion goes from ``first`` (the whole state vector, rolling at ``speed``), tried
+        after each of the SETTLE_TIMES [s] of simulated time in turn until it converges.
+
+        The settling brings the wheelsets past the contact geometry's jumps that stop Newton's
+        method from far away; it need not settle the slow modes (the carbody's sway keeps rates
+        of some cm/s for seconds), which Newton's method, the rates set to zero, then does.
+        EquilibriumError names the largest rate left when the motion never settles (a wheelset
+        chattering on its flange)."""
+        failure, y = "", first
+        for duration in SETTLE_TIMES:
+            y = self._settle(y, duration)
+            try:
+                return self.newton(speed, y)
+            except EquilibriumError as exc:
+                failure = str(exc)
+        rates = np.abs(y[self._relative_rates])
+        k = int(np.argmax(rates))
+        raise EquilibriumError(f"at {speed:g} m/s, after letting the motion settle for "
+                               f"{sum(SETTLE_TIMES):g} s (its largest rate relative to the track "
+                               f"then: {self.system.describe_state(int(self._relative_rates[k]))} = "
+                               f"{y[self._relative_rates[k]]:.3g}): {failure}")
+
+    def _settle(self, y0: np.ndarray, duration: float) -> np.ndarray:
         sim, system = self.simulation, self.system
         system.reset()
         y = y0.copy()
         for hybrid in system.hybrids:
             hybrid.start(y)
         result = integrate(sim.compiled.rhs, sim.compiled.events, system.event_directions,
-                           sim.compiled.sample, sim.userdata, y, HybridDispatch(system), SETTLE_TIME,
-                           SETTLE_TIME, system.output_indices.size, sim.scenario.solver.rtol,
-                           sim.atol(), jacobian=sim.compiled.jacobian)
+                           sim.compiled.sample, sim.userdata, y, HybridDispatch(system), duration,
+                           duration, system.output_indices.size, SETTLE_RTOL,
+                           sim.atol() * (SETTLE_RTOL / sim.scenario.solver.rtol),
+                           jacobian=sim.compiled.jacobian)
         system.reset()
         if not result.complete:
             raise EquilibriumError(f"no steady state found: the motion did not settle ({result.message})")
