@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from locodyn.analysis.curving import curving, steady_outputs
+from locodyn.analysis.curving import curving, format_curving, steady_outputs
 from locodyn.analysis.linear import jacobian_step_study, prepare
 from locodyn.analysis.modes import eigen_sweep
 from locodyn.constants import STANDARD_GRAVITY
@@ -135,24 +135,87 @@ def test_manchester_curving_force_balance():
     assert float(point.cant_deficiency) == pytest.approx(1.5 * 55.0**2 / (9.80665 * 1200.0) - 0.15, rel=1e-6)
 
 
+def test_the_curving_steady_state_is_stationary():
+    """A steady state stays where it is: from the curving grid's state (R = 1200 m, 150 mm
+    cant, 55 m/s) a time-domain run of 1 s in the same curve, speed held, starts with the
+    grid's wheel forces and keeps them: Y within 1 % of the largest |Y|, Q within 0.1 %.
+    The solve leaves accelerations of 1e-3 of their scales (1e-3 m/s² laterally), which move
+    a 40 t vehicle by far less than the 1 % in a second; a state with its bodies still
+    swaying at a few cm/s (what a settling run leaves) moves Y by kN in that time."""
+    from locodyn.analysis.curving import CurveStates
+    from locodyn.scenario import load_scenario
+    from locodyn.simulation import integrate_simulation
+
+    grid = curving(DATA / "manchester-straight.toml", [1200.0], [55.0], [0.15]).isel(radius=0, speed=0, cant=0)
+    parsed, _ = load_scenario(DATA / "manchester-straight.toml")
+    states = CurveStates(parsed)
+    y = states.steady(1200.0, 0.15, 55.0)
+    simulation = states.lay(1200.0, 0.15).simulation
+    simulation.initial = y
+    run = integrate_simulation(simulation)
+    assert run.attrs["complete"] and float(run.time[-1]) == pytest.approx(1.0)
+    Y = run.wheel_lateral_force.transpose("time", "wheelset", "side").values
+    Q = run.wheel_vertical_force.transpose("time", "wheelset", "side").values
+    largest = np.abs(grid.wheel_lateral_force.values).max()
+    assert largest > 5e3  # [N] the case loads the wheels laterally
+    np.testing.assert_allclose(Y[0], grid.wheel_lateral_force.values, atol=1e-6 * largest)
+    np.testing.assert_allclose(Y, np.broadcast_to(Y[0], Y.shape), atol=1e-2 * largest)
+    np.testing.assert_allclose(Q, np.broadcast_to(Q[0], Q.shape), rtol=1e-3)
+
+
+def test_a_curving_point_without_a_steady_state_is_reported_and_the_grid_goes_on(tmp_path):
+    """R = 150 m with 150 mm cant at 55 m/s asks for 19 m/s² of lateral acceleration from the
+    wheels: no vehicle stays on the rails there (the flange climbs), so no steady state exists.
+    `locodyn curving` solves the other radius, writes both (the point NaN, the reason in the
+    attributes), says so and exits with status 3 (the safe envelope left, as `locodyn run`)."""
+    import xarray as xr
+    from typer.testing import CliRunner
+
+    from locodyn.cli import app
+
+    out, figure = tmp_path / "curving.nc", tmp_path / "curving.png"
+    result = CliRunner().invoke(app, ["curving", str(DATA / "manchester-straight.toml"), "--radius", "150,1200",
+                                      "--speed", "55", "--cant", "0.15", "--out", str(out),
+                                      "--figure", str(figure)])
+    assert result.exit_code == 3, result.output
+    assert "no steady state at 1 of 2 points" in result.output
+    assert figure.stat().st_size > 0
+    with xr.open_dataset(out) as ds:
+        assert ds.steady_state_found.values[:, 0, 0].tolist() == [0, 1]
+        assert np.isnan(ds.wheel_lateral_force.values[0]).all()
+        assert np.isfinite(ds.wheel_lateral_force.values[1]).all()
+        assert "R = 150 m, h = 150 mm, V = 55 m/s" in ds.attrs["no_steady_state"]
+        assert ds.attrs["safe_envelope"] == "left"
+        assert "no steady state" in format_curving(ds)
+
+
 def test_manchester_hunts_subcritically_below_its_linear_critical_speed(manchester):
     """Linear against nonlinear critical speed (subcritical hunting). Linearised, the vehicle is
     stable at 70 m/s (every damping ratio > 0; its linear critical speed, the bogie kinematic
     mode's zero crossing, is near 90 m/s). From every wheelset displaced 6 mm, the time-domain
     model at 70 m/s keeps a limit cycle: the flange contact's steep restoring force sustains a
     large cycle that small perturbations do not start. At 55 m/s the same disturbance dies out.
-    So the nonlinear critical speed lies between 55 and 70 m/s, below the linear one.
+    So the nonlinear critical speed lies between 55 and 70 m/s, below the linear one; the
+    search (70 m/s, then down by 15 m/s, then bisection to 4 m/s) must find it there, every
+    run above it hunting and every run below it quiet.
 
     Thresholds: the bogie kinematic mode at 70 m/s has ζ ≈ 0.06 at ≈ 5 Hz, so a linear
     response decays by e^(−2π·5·0.06·2 s) ≈ 0.02 between the disturbance and the last second
     of a 3 s run: an amplitude still above 4 mm there (2/3 of the disturbance) is no decaying
     transient. At 55 m/s the decay is faster still: below 1 mm."""
-    from locodyn.analysis.critical_speed import HuntingRuns, smallest_damping
+    from locodyn.analysis.critical_speed import nonlinear_critical_speed, smallest_damping
 
     zeta, _ = smallest_damping(manchester, 70.0)
     assert zeta > 0.0
-    runs = HuntingRuns(DATA / "manchester-straight.toml", 3.0, 70.0)
-    hunting, complete = runs.amplitude(70.0, 0.006)
-    assert complete and hunting > 0.004
-    quiet, complete = runs.amplitude(55.0, 0.006)
-    assert complete and quiet < 0.001
+    ds = nonlinear_critical_speed(DATA / "manchester-straight.toml", 70.0, 55.0, step=15.0,
+                                  duration=3.0, tolerance=4.0)
+    amplitude = dict(zip(ds.run_speed.values.tolist(), ds.lateral_amplitude.values))
+    assert ds.run_complete.values.all()
+    assert amplitude[70.0] > 0.004 and amplitude[55.0] < 0.001
+    critical = float(ds.critical_speed)
+    assert 55.0 < critical < 70.0
+    hunting = ds.lateral_amplitude.values > ds.attrs["hunting_amplitude"]
+    speeds = ds.run_speed.values
+    assert (hunting == (speeds > critical)).all()
+    low, high = speeds[~hunting].max(), speeds[hunting].min()
+    assert high - low <= 4.0 and critical == pytest.approx(0.5 * (low + high))

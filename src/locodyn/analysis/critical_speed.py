@@ -128,12 +128,13 @@ def nonlinear_critical_speed(scenario, highest_speed: float, lowest_speed: float
     checked("hunting_amplitude", hunting_amplitude, low=0.0, low_open=True)
     checked("tolerance", tolerance, low=0.0, low_open=True)
     runs = HuntingRuns(scenario, duration, highest_speed)
-    tried, amplitudes = [], []
+    tried, amplitudes, completed = [], [], []
 
     def hunts(v):
         amplitude, complete = runs.amplitude(v, disturbance)
         tried.append(v)
         amplitudes.append(amplitude)
+        completed.append(complete)
         return amplitude > hunting_amplitude or not complete
 
     critical, note = np.nan, ""
@@ -163,6 +164,9 @@ def nonlinear_critical_speed(scenario, highest_speed: float, lowest_speed: float
     return xr.Dataset(
         {"lateral_amplitude": variable(("run",), np.asarray(amplitudes)[order], "m",
                                        "largest wheelset lateral displacement in the last second"),
+         "run_complete": variable(("run",), np.asarray(completed, dtype=np.int8)[order], "1",
+                                  "1: the run reached its end; 0: it ended early (a derailment), "
+                                  "counted as hunting"),
          "critical_speed": variable((), critical, "m/s", "nonlinear critical speed", note=note)},
         coords={"run_speed": xr.Variable("run", np.asarray(tried)[order],
                                          {"units": "m/s", "long_name": "speed of the run"})},

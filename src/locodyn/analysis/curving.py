@@ -26,6 +26,7 @@ import xarray as xr
 
 from ..results import build_dataset
 from ..simulation import resolve_scenario
+from ..solver.equilibrium import EquilibriumError
 from ._data import settings
 from ._dataset import variable
 from .errors import EvaluationError
@@ -62,13 +63,34 @@ def _grid(radii, speeds, cants):
     return radii, speeds, cants
 
 
-def _curve_scenario(parsed, radius, cant):
+def _curve_track(parsed, radius, cant) -> dict:
     track = parsed.track.model_dump(mode="python", exclude_none=True)
     track.pop("irregularities", None)
     track["elements"] = [{"type": "arc", "length": 200.0, "radius": float(radius), "direction": "left",
                           "cant": float(cant)} if np.isfinite(radius) else {"type": "straight", "length": 200.0}]
+    return track
+
+
+def _curve_scenario(parsed, radius, cant):
     start = {"speed": 0.0, "hold_speed": True, "position": 100.0}
-    return parsed.model_copy(update={"track": track, "start": start})
+    return parsed.model_copy(update={"track": _curve_track(parsed, radius, cant), "start": start})
+
+
+def _packed_track(parsed, radius, cant) -> np.ndarray:
+    """The packed ideal track of a left curve (``radius`` [m], inf: straight; ``cant`` [m])."""
+    track = type(parsed.track).model_validate(_curve_track(parsed, radius, cant))
+    return track.build(parsed.folder()).pack()
+
+
+def _lay_track(linearisation, packed):
+    """Lay a packed track (:func:`_packed_track`) into the system in place of the one there
+    (same layout: one element, same length)."""
+    blob = linearisation.system.table("rigid_body").d
+    if packed.size != blob.size:
+        raise RuntimeError("the curve's packed track does not fit the straight one's layout")
+    blob[:] = packed
+    linearisation.system.keep_initial()
+    linearisation.run = replace(linearisation.run, track=packed)
 
 
 def on_curve(scenario, radius, cant):
@@ -77,29 +99,105 @@ def on_curve(scenario, radius, cant):
     rest its steady state is the easy one), then the curve's packed track laid into the system
     in place of the straight one (same layout: one element, same length, no irregularities)."""
     parsed, _ = resolve_scenario(scenario)
-    curve = _curve_scenario(parsed, radius, cant)
-    straight = _curve_scenario(parsed, np.inf, 0.0)
-    linearisation = Linearisation(straight)
-    packed = curve.track.build(curve.folder()).pack()
-    blob = linearisation.system.table("rigid_body").d
-    if packed.size != blob.size:
-        raise RuntimeError("the curve's packed track does not fit the straight one's layout")
-    blob[:] = packed
-    linearisation.system.keep_initial()
-    linearisation.scenario = curve
-    linearisation.run = replace(linearisation.run, track=packed)
+    linearisation = Linearisation(_curve_scenario(parsed, np.inf, 0.0))
+    _lay_track(linearisation, _packed_track(parsed, radius, cant))
+    linearisation.scenario = _curve_scenario(parsed, radius, cant)
     return linearisation
+
+
+class CurveStates:
+    """Steady states of one vehicle in constant curves: one build on straight track, each
+    curve's track laid into it in turn.
+
+    :meth:`steady` finds the state in a curve by Newton's method
+    (:meth:`Linearisation.newton`, creep states eliminated) from, in turn: the state already
+    found in the same curve at the nearest speed; the one found at the same speed in the curve
+    solved last; and a continuation from the straight track at that speed, the curvature and
+    the cant raised together in steps (halved where a step does not converge: flange contact
+    sets in within one). When all of these fail, the motion from the first of these states (the
+    straight track's if there is none) is let settle in the curve before Newton's method
+    (:meth:`Linearisation.settled`).
+    """
+
+    MIN_STEP = 1.0 / 64  # of the curvature and cant, in the continuation
+
+    def __init__(self, parsed):
+        self.parsed = parsed
+        self.linearisation = Linearisation(_curve_scenario(parsed, np.inf, 0.0))
+        self._tracks = {}
+        self._found = {}  # (radius, cant) → {speed: state}
+        self._last = None  # (radius, cant, speed, state) of the last state found
+        self._laid = (np.inf, 0.0)
+
+    def lay(self, radius, cant):
+        key = (float(radius), float(cant))
+        if key != self._laid:
+            if key not in self._tracks:
+                self._tracks[key] = _packed_track(self.parsed, *key)
+            _lay_track(self.linearisation, self._tracks[key])
+            self._laid = key
+        return self.linearisation
+
+    def steady(self, radius, cant, speed):
+        """The steady state [SI per state] in the curve at ``speed`` [m/s]; EquilibriumError
+        (its message the reason) when there is none."""
+        radius, cant, speed = float(radius), float(cant), float(speed)
+        lin = self.lay(radius, cant)
+        found = self._found.setdefault((radius, cant), {})
+        guesses = []
+        if found:
+            guesses.append(found[min(found, key=lambda v: abs(v - speed))])
+        if self._last is not None and self._last[:2] != (radius, cant) and self._last[2] == speed:
+            guesses.append(self._last[3])
+        y = None
+        for guess in guesses:
+            try:
+                y = lin.newton(speed, guess)
+                break
+            except EquilibriumError:
+                pass
+        if y is None:
+            try:
+                y = self._continuation(radius, cant, speed)
+            except EquilibriumError:
+                try:
+                    first = guesses[0] if guesses else self.lay(np.inf, 0.0).steady(speed)
+                    y = self.lay(radius, cant).settled(speed, first)
+                except EquilibriumError as exc:
+                    raise EquilibriumError(f"no steady state at R = {radius:g} m, h = {cant * 1e3:g} mm, "
+                                           f"V = {speed:g} m/s: {exc}") from None
+        found[speed] = y
+        self._last = (radius, cant, speed, y)
+        return y
+
+    def _continuation(self, radius, cant, speed):
+        y = self.lay(np.inf, 0.0).steady(speed)
+        done, step = 0.0, 1.0
+        while done < 1.0:
+            share = min(1.0, done + step)
+            lin = self.lay(radius / share, cant * share) if share < 1.0 else self.lay(radius, cant)
+            try:
+                y = lin.newton(speed, y)
+                done, step = share, 2.0 * step
+            except EquilibriumError:
+                step *= 0.5
+                if step < self.MIN_STEP:
+                    raise
+        return y
+
+
+def _outputs(linearisation, y):
+    """The outputs at state ``y`` as a one-sample results Dataset."""
+    sim = linearisation.simulation
+    system = sim.system
+    samples = np.zeros((1, system.output_indices.size))
+    sim.compiled.sample(np.zeros(1), y[None, :].copy(), sim.userdata, samples, 0)
+    return build_dataset(system.outputs, np.zeros(1), samples, {}).isel(time=0)
 
 
 def steady_outputs(linearisation, speed):
     """The steady state's outputs at ``speed`` [m/s] as a one-sample results Dataset."""
-    sim = linearisation.simulation
-    system = sim.system
-    y = linearisation.steady(speed)
-    samples = np.zeros((1, system.output_indices.size))
-    sim.compiled.sample(np.zeros(1), y[None, :].copy(), sim.userdata, samples, 0)
-    outputs = system.outputs
-    return build_dataset(outputs, np.zeros(1), samples, {}).isel(time=0)
+    return _outputs(linearisation, linearisation.steady(speed))
 
 
 def curving(scenario, radii, speeds, cants=(0.0,), flange_threshold: float = FLANGE_THRESHOLD) -> xr.Dataset:
@@ -107,35 +205,48 @@ def curving(scenario, radii, speeds, cants=(0.0,), flange_threshold: float = FLA
 
     Returns a Dataset over (radius, speed, cant[, wheelset, side]) with Y, Q, Y/Q, ΣY, angle of
     attack, flange contact, cant deficiency, uncompensated acceleration, and the force balance
-    (ΣΣY against total mass × a_q).
+    (ΣΣY against total mass × a_q). The steady states come from :class:`CurveStates`; a point
+    where none is found has ``steady_state_found`` 0 and NaN values, its reason is a line of
+    ``attrs['no_steady_state']`` and ``attrs['safe_envelope']`` is ``"left"``; the other points
+    are solved all the same. EquilibriumError only when no point has a steady state.
     """
     radii, speeds, cants = _grid(radii, speeds, cants)
     parsed, _ = resolve_scenario(scenario)
     if parsed.model != "multibody":
         raise EvaluationError(f"model = {parsed.model!r}: curving needs a multibody scenario")
     rail_distance = float(parsed.track.rail_centre_distance)
-    results = {}
-    mass = None
+    states = CurveStates(parsed)
+    linearisation = states.linearisation
+    mass = sum(i.parameters["mass"] for i in linearisation.system.instances if i.kind.name == "rigid_body")
+    results, reasons = {}, {}
     for r in radii:
         for h in cants:
-            linearisation = on_curve(parsed, r, h)
-            if mass is None:
-                mass = sum(i.parameters["mass"] for i in linearisation.system.instances
-                           if i.kind.name == "rigid_body")
             for v in speeds:
-                results[(r, v, h)] = steady_outputs(linearisation, float(v))
+                try:
+                    y = states.steady(r, h, v)
+                except EquilibriumError as exc:
+                    reasons[(r, v, h)] = str(exc)
+                    continue
+                results[(r, v, h)] = _outputs(states.lay(r, h), y)
+    if not results:
+        raise EquilibriumError("no steady state at any point of the curving grid: "
+                               + "; ".join(reasons.values()))
     first = next(iter(results.values()))
     shape = (radii.size, speeds.size, cants.size)
     wheels = first["wheel_lateral_force"].shape
-    Y = np.zeros(shape + wheels)
-    Q = np.zeros(shape + wheels)
+    Y = np.full(shape + wheels, np.nan)
+    Q = np.full(shape + wheels, np.nan)
     flange = np.zeros(shape + wheels, dtype=bool)
     two_point = np.zeros(shape + wheels, dtype=bool)
-    shift = np.zeros(shape + wheels[:1])
-    attack = np.zeros(shape + wheels[:1])
+    shift = np.full(shape + wheels[:1], np.nan)
+    attack = np.full(shape + wheels[:1], np.nan)
+    found = np.zeros(shape, dtype=bool)
     for (i, r), (j, v), (k, h) in ((a, b, c) for a in enumerate(radii) for b in enumerate(speeds)
                                    for c in enumerate(cants)):
-        ds = results[(r, v, h)]
+        ds = results.get((r, v, h))
+        if ds is None:
+            continue
+        found[i, j, k] = True
         Y[i, j, k] = ds["wheel_lateral_force"].transpose("wheelset", "side").values
         Q[i, j, k] = ds["wheel_vertical_force"].transpose("wheelset", "side").values
         shift[i, j, k] = ds["track_shift_force"].values
@@ -151,7 +262,7 @@ def curving(scenario, radii, speeds, cants=(0.0,), flange_threshold: float = FLA
     dims = ("radius", "speed", "cant")
     wheel_dims = dims + ("wheelset", "side")
     with np.errstate(divide="ignore", invalid="ignore"):
-        quotient = np.where(Q > 0, Y / Q, np.inf)
+        quotient = np.where(Q > 0, Y / Q, np.where(np.isnan(Q), np.nan, np.inf))
     return xr.Dataset(
         {
             "wheel_lateral_force": variable(wheel_dims, Y, "N", "lateral wheel force Y (track frame)"),
@@ -166,6 +277,9 @@ def curving(scenario, radii, speeds, cants=(0.0,), flange_threshold: float = FLA
             "track_shift_force": variable(dims + ("wheelset",), shift, "N", "track shift force ΣY"),
             "angle_of_attack": variable(dims + ("wheelset",), attack, "rad",
                                         "angle of attack (wheelset yaw relative to the track)"),
+            "steady_state_found": variable(dims, found.astype(np.int8), "1",
+                                           "1: a steady state was found at the point; 0: none "
+                                           "(its values NaN, the reason in attrs['no_steady_state'])"),
             "cant_deficiency": variable(dims, deficiency, "m", "cant deficiency h_eq − h"),
             "uncompensated_acceleration": variable(dims, acceleration, "m/s2",
                                                    "uncompensated lateral acceleration in the track plane"),
@@ -183,7 +297,9 @@ def curving(scenario, radii, speeds, cants=(0.0,), flange_threshold: float = FLA
         },
         attrs={"analysis": "quasi-static curving (steady state in a constant curve, speed held)",
                "vehicle": parsed.vehicle, "total_mass": float(mass),
-               "rail_centre_distance": rail_distance},
+               "rail_centre_distance": rail_distance,
+               "no_steady_state": "\n".join(reasons.values()),
+               "safe_envelope": "left" if reasons else "kept"},
     )
 
 
@@ -197,6 +313,13 @@ def format_curving(ds: xr.Dataset) -> str:
         for v in ds.speed.values:
             for h in ds.cant.values:
                 p = ds.sel(radius=r, speed=v, cant=h)
+                if "steady_state_found" in p and not int(p.steady_state_found):
+                    reason = next((line for line in ds.attrs.get("no_steady_state", "").split("\n")
+                                   if f"R = {r:g} m, h = {h * 1e3:g} mm, V = {v:g} m/s" in line), "")
+                    lines.append(f"{r:8.0f}{v:8.1f}{h * 1e3:7.0f}{float(p.cant_deficiency) * 1e3:9.0f}"
+                                 f"{float(p.uncompensated_acceleration):6.2f}  no steady state"
+                                 + (f" ({reason.split(': ', 1)[-1]})" if reason else ""))
+                    continue
                 for w in ds.wheelset.values:
                     for s in ds.side.values:
                         q = p.sel(wheelset=w, side=s)

@@ -125,6 +125,12 @@ def critical_speed(
             nd = nonlinear_critical_speed(scenario, float(values[-1]), float(values[0]), step=step)
             typer.echo(f"nonlinear critical speed: {float(nd.critical_speed):.2f} m/s "
                        f"({nd.critical_speed.attrs['note']})")
+            for v, amplitude, complete in zip(nd.run_speed.values, nd.lateral_amplitude.values,
+                                              nd.run_complete.values):
+                verdict = ("ended early (derailment): hunting" if not complete else
+                           "hunting" if amplitude > nd.attrs["hunting_amplitude"] else "quiet")
+                typer.echo(f"  run at {v:6.2f} m/s: largest wheelset lateral displacement in its "
+                           f"last second {amplitude * 1e3:6.2f} mm, {verdict}")
     except ValueError as exc:
         fail(str(exc))
     except RuntimeError as exc:
@@ -165,6 +171,11 @@ def curving(
     _save(ds, out)
     curving_figure(ds).savefig(figure, dpi=110)
     typer.echo(f"figure: {figure}")
+    missing = int((ds.steady_state_found == 0).sum())
+    if missing:
+        typer.echo(f"warning: no steady state at {missing} of {ds.steady_state_found.size} points "
+                   f"(their values are NaN; the reasons are in the table)", err=True)
+        raise typer.Exit(3)
 
 
 @app.command()
