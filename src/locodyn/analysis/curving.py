@@ -95,9 +95,10 @@ def _lay_track(linearisation, packed):
 
 def on_curve(scenario, radius, cant):
     """A :class:`Linearisation` of ``scenario`` (name, path, dict or Scenario) in a left curve of
-    ``radius`` [m] and ``cant`` [m], for its steady states and eigenvalues there: built on a straight track of the same length (at
-    rest its steady state is the easy one), then the curve's packed track laid into the system
-    in place of the straight one (same layout: one element, same length, no irregularities)."""
+    ``radius`` [m] and ``cant`` [m], for its steady states and eigenvalues there: built on a
+    straight track of the same length (at rest its steady state is the easy one), then the
+    curve's packed track laid into the system in place of the straight one (same layout: one
+    element, same length, no irregularities)."""
     parsed, _ = resolve_scenario(scenario)
     linearisation = Linearisation(_curve_scenario(parsed, np.inf, 0.0))
     _lay_track(linearisation, _packed_track(parsed, radius, cant))
@@ -130,6 +131,7 @@ class CurveStates:
         self._laid = (np.inf, 0.0)
 
     def lay(self, radius, cant):
+        """The linearisation with the curve (``radius`` [m], inf: straight; ``cant`` [m]) laid in."""
         key = (float(radius), float(cant))
         if key != self._laid:
             if key not in self._tracks:

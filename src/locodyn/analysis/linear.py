@@ -100,6 +100,11 @@ class Linearisation:
         self._creep = np.array([j for i in self.system.instances if i.kind.name == "wheelset_contact"
                                 for j in range(i.state_offset, i.state_offset + 3 * wheelset_contact.POINTS)],
                                dtype=np.int64)
+        # a trailing train's or consist's speeds: equal to the vehicle's in a steady state
+        self._train_speeds = np.array([j for i in self.system.instances for j in (
+            [i.state_offset + 1] if i.kind.name == "trailing_train" else
+            range(i.state_offset + i.count("groups"), i.state_offset + 2 * i.count("groups"))
+            if i.kind.name == "train_consist" else [])], dtype=np.int64)
         # the bodies' rates relative to their track frames: zero in a steady state
         self._relative_rates = np.array([i.state_offset + 6 + c for i in self.system.instances
                                          if i.kind.name == "rigid_body" for c in range(6)
@@ -115,16 +120,23 @@ class Linearisation:
         system, compiled = self.system, self.simulation.compiled
         y0, unknowns, equations, scales, rate_scales = steady_state_problem(
             system, replace(self.run, initial_speed=speed))
-        guess = np.array(first, dtype=float)
-        if guess[self._reference_speed] > 0.0:
-            guess[self._spin] *= speed / guess[self._reference_speed]
-        else:
-            guess[self._spin] = y0[self._spin]
-        guess[self._reference_speed] = speed
+        guess = self._at_speed(first, speed, y0)
         guess[self._relative_rates] = 0.0
         return newton_steady_state(compiled.rhs, compiled.jacobian, self.simulation.userdata, guess,
                                    unknowns, equations, scales, rate_scales, eliminated=self._creep,
                                    describe=system.describe_state)
+
+    def _at_speed(self, state: np.ndarray, speed: float, y0: np.ndarray) -> np.ndarray:
+        """A copy of ``state`` running at ``speed`` [m/s]: the reference frame's and any train's
+        speed set, the spins scaled to it (taken from ``y0`` when ``state`` is at rest)."""
+        y = np.array(state, dtype=float)
+        if y[self._reference_speed] > 0.0:
+            y[self._spin] *= speed / y[self._reference_speed]
+        else:
+            y[self._spin] = y0[self._spin]
+        y[self._reference_speed] = speed
+        y[self._train_speeds] = speed
+        return y
 
     def steady(self, speed: float, ramp: bool = True) -> np.ndarray:
         """The steady state [SI per state] at ``speed`` [m/s] (> 0) on the ideal track."""
@@ -141,11 +153,8 @@ class Linearisation:
         except EquilibriumError:
             y = None
             if guess is not None:  # continuation from the last speed, the spin scaled to V/r
-                first = guess.copy()
-                first[self._spin] *= speed / guess[self._reference_speed]
-                first[self._reference_speed] = speed
                 try:
-                    y = solve(first)
+                    y = solve(self._at_speed(guess, speed, y0))
                 except EquilibriumError:
                     y = None
             if y is None and ramp and speed > RAMP_START:  # a ramp in speed from a slow steady state
@@ -158,16 +167,13 @@ class Linearisation:
             if y is None and not ramp:
                 raise EquilibriumError(f"no steady state found at {speed:g} m/s")
             if y is None:  # let the motion settle from the rest state, rolling
-                first = self.simulation.initial.copy()
-                first[self._spin] = y0[self._spin]
-                first[self._reference_speed] = speed
-                y = self.settled(speed, first)
+                y = self.settled(speed, self.simulation.initial)
         self._guess = y
         return y
 
     def settled(self, speed: float, first: np.ndarray) -> np.ndarray:
         """The steady state at ``speed`` [m/s] by Newton's method (:meth:`newton`) from where
-        the motion goes from ``first`` (the whole state vector, rolling at ``speed``), tried
+        the motion goes from ``first`` (the whole state vector, moved to ``speed``), tried
         after each of the SETTLE_TIMES [s] of simulated time in turn until it converges.
 
         The settling brings the wheelsets past the contact geometry's jumps that stop Newton's
@@ -175,7 +181,8 @@ class Linearisation:
         of some cm/s for seconds), which Newton's method, the rates set to zero, then does.
         EquilibriumError names the largest rate left when the motion never settles (a wheelset
         chattering on its flange)."""
-        failure, y = "", first
+        y0 = steady_state_problem(self.system, replace(self.run, initial_speed=speed))[0]
+        failure, y = "", self._at_speed(first, speed, y0)
         for duration in SETTLE_TIMES:
             y = self._settle(y, duration)
             try:
