@@ -219,3 +219,32 @@ def test_manchester_hunts_subcritically_below_its_linear_critical_speed(manchest
     assert (hunting == (speeds > critical)).all()
     low, high = speeds[~hunting].max(), speeds[hunting].min()
     assert high - low <= 4.0 and critical == pytest.approx(0.5 * (low + high))
+
+
+def test_eigen_and_critical_speed_commands_write_what_they_say(tmp_path):
+    """`locodyn eigen` with --out and --figure: the modes over (speed, mode) with units, the
+    root locus as a PNG; `locodyn critical-speed` prints the linear critical speed it writes,
+    Manchester vehicle 1's bogie kinematic mode crossing zero near 90 m/s (the README's
+    figure, refined to 0.1 m/s; the bracket 80…100 m/s given here holds it)."""
+    import xarray as xr
+    from typer.testing import CliRunner
+
+    from locodyn.cli import app
+
+    scenario = str(DATA / "manchester-straight.toml")
+    modes, locus, linear = tmp_path / "modes.nc", tmp_path / "locus.png", tmp_path / "linear.nc"
+    runner = CliRunner()
+    result = runner.invoke(app, ["eigen", scenario, "--speeds", "30:90:30", "--out", str(modes),
+                                 "--figure", str(locus)])
+    assert result.exit_code == 0, result.output
+    assert locus.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    with xr.open_dataset(modes) as ds:
+        assert ds.frequency.dims == ("speed", "mode") and ds.frequency.attrs["units"] == "Hz"
+        assert ds.speed.values.tolist() == [30.0, 60.0, 90.0]
+        assert np.isfinite(ds.damping_ratio.values).any()
+    result = runner.invoke(app, ["critical-speed", scenario, "--speeds", "80:100:10", "--out", str(linear)])
+    assert result.exit_code == 0, result.output
+    with xr.open_dataset(linear) as ds:
+        critical = float(ds.critical_speed)
+    assert 85.0 < critical < 95.0
+    assert f"linear critical speed: {critical:.2f} m/s" in result.output
