@@ -167,7 +167,8 @@ def test_a_killed_worker_loses_nothing(tmp_path, study_file, serial):
             os.kill(seen["killed"], signal.SIGKILL)
         elif "killed" in seen and "after" not in seen and state.done > 2:
             with Client(state.scheduler, set_as_default=False, timeout=10) as client:
-                seen["after"] = set(client.run(os.getpid).values())
+                # the scheduler may still list the killed worker: its closed connection is skipped
+                seen["after"] = set(client.run(os.getpid, on_error="ignore").values())
             seen["done_then"] = state.done
 
     result = sweep(study_file, tmp_path / "out", workers=2, progress=progress)
