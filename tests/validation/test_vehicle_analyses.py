@@ -4,7 +4,9 @@
 - Manchester benchmark vehicle 1 (Iwnicki 1998, reference vehicle.md §1): carbody bounce and
   pitch against a hand calculation from its masses and springs; static wheel loads;
 - the force balance of quasi-static curving in the track plane (Newton's second law for the
-  whole vehicle: ΣΣY = M a_q, a_q = V²/R cos φ − g sin φ, reference vehicle.md §4).
+  whole vehicle: ΣΣY = M a_q, a_q = V²/R cos φ − g sin φ, reference vehicle.md §4);
+- the analyses' commands and a multibody run's safety summary end to end (in this file, so the
+  two vehicles' systems are compiled once for all of them).
 """
 
 from pathlib import Path
@@ -248,3 +250,43 @@ def test_eigen_and_critical_speed_commands_write_what_they_say(tmp_path):
         critical = float(ds.critical_speed)
     assert 85.0 < critical < 95.0
     assert f"linear critical speed: {critical:.2f} m/s" in result.output
+
+
+def test_eigen_command_prints_named_modes_as_json():
+    """The free wheelset at 5 m/s (tests/data): its kinematic mode is in the JSON, with units."""
+    import json
+
+    from typer.testing import CliRunner
+
+    from locodyn.cli import app
+
+    result = CliRunner().invoke(app, ["eigen", str(DATA / "free-wheelset-straight.toml"), "--speeds", "5", "--json"])
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.output)
+    assert data["units"] == {"speed": "m/s", "frequency": "Hz", "damping_ratio": "1"}
+    assert any(row["name"] == "wheelset_1 kinematic (hunting)" for row in data["modes"])
+
+
+def test_multibody_run_gets_a_safety_summary_and_says_what_ride_needs():
+    """A short run of Manchester vehicle 1 at 30 m/s on ideal straight track: the evaluation
+    takes the run's friction from its scenario (dry rail, μ0 of the Polach set) and Q0 as the
+    weight share; its floor accelerations, sampled at 100 Hz, are too coarse for the ride
+    weightings, and the ride part says so and what output interval would do; without
+    floor_acceleration it says what is missing."""
+    import locodyn
+    from locodyn.analysis.running import running_evaluation, static_wheel_load
+    from locodyn.constants import STANDARD_GRAVITY
+
+    scenario = DATA / "manchester-straight.toml"
+    ds = locodyn.run(scenario)
+    evaluation = running_evaluation(ds)
+    parsed, _ = locodyn.load_scenario(scenario)
+    assert evaluation["safety"].attrs["friction"] == parsed.rail.polach_parameters()["static_friction"]
+    total = parsed.vehicle_description().total_mass()
+    assert static_wheel_load(ds) == pytest.approx(total * STANDARD_GRAVITY / 8, rel=1e-12)
+    assert evaluation["ride"] is None
+    assert "sampling rate 100 Hz is too low" in evaluation["ride_note"]
+    assert "an output interval of at most 2.5 ms" in evaluation["ride_note"]
+    without = running_evaluation(ds.drop_vars(["floor_acceleration", "floor_point_position"]))
+    assert "no floor_acceleration" in without["ride_note"] and "floor_points" in without["ride_note"]
+    assert set(evaluation["safety"]["track_shift_force_pass"].values) == {1}
