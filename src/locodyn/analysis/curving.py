@@ -128,6 +128,7 @@ class CurveStates:
         self._tracks = {}
         self._found = {}  # (radius, cant) → {speed: state}
         self._last = None  # (radius, cant, speed, state) of the last state found
+        self._straight_states = {}  # speed → the straight track's steady state
         self._laid = (np.inf, 0.0)
 
     def lay(self, radius, cant):
@@ -163,7 +164,7 @@ class CurveStates:
                 y = self._continuation(radius, cant, speed)
             except EquilibriumError:
                 try:
-                    first = guesses[0] if guesses else self.lay(np.inf, 0.0).steady(speed)
+                    first = guesses[0] if guesses else self._straight(speed)
                     y = self.lay(radius, cant).settled(speed, first)
                 except EquilibriumError as exc:
                     raise EquilibriumError(f"no steady state at R = {radius:g} m, h = {cant * 1e3:g} mm, "
@@ -172,8 +173,14 @@ class CurveStates:
         self._last = (radius, cant, speed, y)
         return y
 
+    def _straight(self, speed):
+        """The straight track's steady state at ``speed``, solved once."""
+        if speed not in self._straight_states:
+            self._straight_states[speed] = self.lay(np.inf, 0.0).steady(speed)
+        return self._straight_states[speed]
+
     def _continuation(self, radius, cant, speed):
-        y = self.lay(np.inf, 0.0).steady(speed)
+        y = self._straight(speed)
         done, step = 0.0, 1.0
         while done < 1.0:
             share = min(1.0, done + step)

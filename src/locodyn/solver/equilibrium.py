@@ -140,8 +140,7 @@ def newton_steady_state(rhs, jacobian, userdata, y0, unknowns, equations, scales
             message = "no step reduces the residual"
             break
         x, r, f = x + lam * step, trial, g
-    r = evaluate(x)
-    rhs(t, y, dydt, userdata)
+    evaluate(x)  # y and its rates dydt at the last iterate
     full = dydt[equations] / rate_scale
     worst = float(np.max(np.abs(full))) if equations.size else 0.0
     if not worst <= tolerance:
