@@ -2,8 +2,9 @@
 
 For each system: the state count, the right-hand-side evaluations per Jacobian (dense: one per
 state plus one; structured: one per colour of the column colouring plus one, quadrature states
-such as the energy accumulators having no columns) and µs per Jacobian of both, compiled, after a
-warm-up, best of the repeats; the largest difference of the two Jacobians relative to their
+such as the energy accumulators having no columns, hub signals having columns of their own) and
+µs per Jacobian of both, compiled, after a warm-up, best of the repeats; the largest difference
+of each to central differences (step 1e-6 of each state's scale), relative to each row's
 largest entry. Also µs per right-hand side.
 
 Usage: python benchmarks/bench_jacobian.py [--repeat N]
@@ -48,7 +49,22 @@ def main() -> None:
         compiled.jacobian(0.0, y, rates, structured, data)
         module.dense_jacobian(0.0, y, rates, dense, data)
         rows = ~system.quadrature
-        difference = np.abs(structured[rows] - dense[rows]).max() / np.abs(dense[rows]).max()
+        central = np.zeros((n, n))
+        up, down = np.zeros(n), np.zeros(n)
+        for j, scale in enumerate(system.scales()):
+            h = 1e-6 * max(abs(y[j]), scale)
+            shifted = y.copy()
+            shifted[j] += h
+            compiled.rhs(0.0, shifted, up, data)
+            shifted[j] -= 2 * h
+            compiled.rhs(0.0, shifted, down, data)
+            central[:, j] = (up - down) / (2 * h)
+        scale = np.abs(central[rows]).max(axis=1, keepdims=True)
+        scale[scale == 0.0] = 1.0
+
+        def error(jacobian):
+            return (np.abs(jacobian[rows] - central[rows]) / scale).max()
+
         colours = int(system.colours.max()) + 1
         t_structured = best_time(lambda: compiled.jacobian(0.0, y, rates, structured, data), args.repeat, 200)
         t_dense = best_time(lambda: module.dense_jacobian(0.0, y, rates, dense, data), args.repeat, 200)
@@ -56,9 +72,11 @@ def main() -> None:
         print(f"{name}: {n} states ({int(system.quadrature.sum())} quadratures), build and compile "
               f"or cache load {compile_time:.1f} s")
         print(f"  right-hand side: {t_rhs * 1e6:.2f} µs per call (from Python, binding included)")
-        print(f"  dense Jacobian:      {n + 1} evaluations, {t_dense * 1e6:.1f} µs")
-        print(f"  structured Jacobian: {colours + 1} evaluations, {t_structured * 1e6:.1f} µs "
-              f"({t_dense / t_structured:.2f}× faster); largest difference {difference:.1e}")
+        print(f"  dense Jacobian:      {n + 1} evaluations, {t_dense * 1e6:.1f} µs; largest "
+              f"difference to central differences {error(dense):.1e} of a row's largest entry")
+        print(f"  structured Jacobian: {colours + 1} evaluations ({len(system.hub_slots)} hub "
+              f"signals), {t_structured * 1e6:.1f} µs ({t_dense / t_structured:.2f}× faster); "
+              f"largest difference {error(structured):.1e}")
 
 
 if __name__ == "__main__":

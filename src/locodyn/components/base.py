@@ -100,6 +100,13 @@ class Stage:
     depends: for the Jacobian's sparsity, what a written port (by name) or a state's rate
     (``"rate:<state>"``) depends on: read ports and own states by name. Without an entry, on every
     read port and every own state.
+    hubs: written ports (name → typical magnitude [the port's units]) through which many rows
+    depend on many states, a few values wide (a drive's speeds, each a sum over all its modes):
+    the Jacobian takes them as intermediate variables with columns and rows of their own and
+    joins the blocks by the chain rule, so the rows that read them do not make every pair of the
+    states behind them share a row (see :mod:`locodyn.system.sparsity`). Not inside algebraic loops.
+    hubs_linear: the hubs are linear in the own states with constant coefficients and read
+    nothing: their derivative is computed once (as a linear stage's block), not at every Jacobian.
     """
 
     name: str
@@ -112,6 +119,8 @@ class Stage:
     rates: tuple[str, ...] | None = None
     depends: dict = field(default_factory=dict)
     rows: Callable[[dict], bool] | None = None
+    hubs: dict = field(default_factory=dict)
+    hubs_linear: bool = False
 
     def serves(self, instance) -> bool:
         return self.rows is None or bool(self.rows(instance.parameters))

@@ -7,7 +7,12 @@ correction. The motor's EMF sees the rotor's own speed, each wheel its own speed
 vibration, the series-motor coupling and adhesion interact; the relays see the rigid rotation.
 
 Data blob per instance: the packed model (``ReducedDrivetrain.pack()``), then work room for its
-inputs (motor torque, left and right contact force) and its outputs. The wheel speeds do not
+inputs (motor torque, left and right contact force), its outputs and its modal accelerations.
+
+For the Jacobian, the rates are split: the part linear in the modal states (η̇, −Λ η − D η̇) is
+a linear stage adding into a sum (a constant block), and the mesh sees the modal states only
+through five modal sums, hub signals linear in the states; so the finite differences need no
+column per mode. The wheel speeds do not
 depend on the inputs (the static correction acts on displacement outputs only), so they are
 evaluated from the output rows C_q, C_v alone before the motor torque is known; the rigid
 rotation's motor speed, which the relays watch, is a stage of its own, so the event function
@@ -24,10 +29,12 @@ import numpy as np
 from numba import njit
 
 from ..drivetrain.reduced_rhs import (
+    input_rates,
+    mesh_projections,
+    modal_rates,
     packed_offsets,
     reduced_drivetrain_energy,
     reduced_drivetrain_outputs,
-    reduced_drivetrain_rates,
     unpack,
 )
 from .base import Kind, Output, Parameter, Port, State, Stage, kind_columns
@@ -53,6 +60,10 @@ STATES = (
     State("modal_velocity", "1", 1.0, "modal velocities η̇ (rigid rotation in rad/s)", count="modes"),
 )
 PORTS = DRIVE_PORTS + (
+    Port("mesh_projection", "1", "out", "modal sums of the mesh state: s_q·η [m], s_q·η̇ [m/s], "
+         "w_g·η [rad], w_p·η̇, w_g·η̇ [rad/s]", count=5),
+    Port("modal_rate", "1", "sum", "the part of (η̇, η̈) linear in the modal states: η̇ and "
+         "−Λ η − D η̇", count="modal_rates"),
     Port("coupling_torque", "N m", "out", "torque in the hollow-shaft-wheelset coupling"),
     Port("drivetrain_output", "1", "out", "every output of the reduced model", count="outputs"),
     Port("elastic_energy", "J", "add", "strain energy of the drive train", optional=True),
@@ -123,19 +134,50 @@ def _inputs(i, s, p, l, d):
 
 
 @njit(cache=True)
+def projections(t, y, dydt, s, p, l, x, d):
+    """The modal sums the mesh state needs (see :func:`mesh_projections`)."""
+    for i in range(p.shape[0]):
+        m = int(p[i, P.modes])
+        o = int(l[i, L.data])
+        packed = d[o:o + int(p[i, P.packed_size])]
+        first = l[i, L.mesh_projection]
+        mesh_projections(y[x[i]:x[i] + m], y[x[i] + m:x[i] + 2 * m], packed, s[first:first + 5])
+
+
+@njit(cache=True)
+def modal(t, y, dydt, s, p, l, x, d):
+    """η̇ and −Λ η − D η̇ into the modal-rate sum: the linear part of the rates, a constant block
+    of the Jacobian."""
+    for i in range(p.shape[0]):
+        m = int(p[i, P.modes])
+        o = int(l[i, L.data])
+        packed = d[o:o + int(p[i, P.packed_size])]
+        first = l[i, L.modal_rate]
+        work = o + int(p[i, P.packed_size]) + int(p[i, P.inputs]) + int(p[i, P.outputs])
+        accelerations = d[work:work + m]
+        modal_rates(y[x[i]:x[i] + m], y[x[i] + m:x[i] + 2 * m], packed, accelerations)
+        for k in range(m):
+            s[first + k] += y[x[i] + m + k]
+            s[first + m + k] += accelerations[k]
+
+
+@njit(cache=True)
 def rates(t, y, dydt, s, p, l, x, d):
-    """Modal rates under the motor torque and the two contact forces; the drive's losses
-    (modal damping and tooth friction), the mesh state evaluated once for both."""
+    """Modal rates: the linear part from the modal-rate sum, the motor torque's, the contact
+    forces' and the mesh's terms; the drive's losses (modal damping and tooth friction)."""
     for i in range(p.shape[0]):
         m = int(p[i, P.modes])
         o = int(l[i, L.data])
         packed = d[o:o + int(p[i, P.packed_size])]
         inputs = _inputs(i, s, p, l, d)
-        q = y[x[i]:x[i] + m]
-        qd = y[x[i] + m:x[i] + 2 * m]
+        first = l[i, L.mesh_projection]
+        linear = l[i, L.modal_rate]
+        accelerations = dydt[x[i] + m:x[i] + 2 * m]
+        s[l[i, L.gear_loss]] += input_rates(s[first:first + 5], y[x[i] + m:x[i] + 2 * m], inputs,
+                                            packed, accelerations)
         for k in range(m):
-            dydt[x[i] + k] = qd[k]
-        s[l[i, L.gear_loss]] += reduced_drivetrain_rates(q, qd, inputs, packed, dydt[x[i] + m:x[i] + 2 * m])
+            dydt[x[i] + k] = s[linear + k]
+            accelerations[k] += s[linear + m + k]
 
 
 @njit(cache=True)
@@ -176,10 +218,20 @@ KIND = Kind(
         Stage("speeds", speeds, writes=("motor_speed", "wheel_speed", "wheel_angular_speed",
                                         "wheelset_angular_speed"),
               rates=(), depends={port: ("modal_velocity",) for port in (
-                  "motor_speed", "wheel_speed", "wheel_angular_speed", "wheelset_angular_speed")}),
-        Stage("rates", rates, reads=("motor_torque", "contact_force", "brake_torque"),
+                  "motor_speed", "wheel_speed", "wheel_angular_speed", "wheelset_angular_speed")},
+              # sums over all modes, read by the circuit, the contacts and the brakes
+              hubs={"motor_speed": 1.0, "wheel_speed": 1.0, "wheel_angular_speed": 1.0,
+                    "wheelset_angular_speed": 1.0}, hubs_linear=True),
+        Stage("projections", projections, writes=("mesh_projection",), rates=(),
+              depends={"mesh_projection": ("modal_displacement", "modal_velocity")},
+              hubs={"mesh_projection": (1e-6, 1e-4, 1.0, 1.0, 1.0)}, hubs_linear=True),
+        Stage("modal", modal, writes=("modal_rate",), rates=(), linear=True),
+        Stage("rates", rates, reads=("motor_torque", "contact_force", "brake_torque",
+                                     "mesh_projection", "modal_rate"),
               writes=("gear_loss",),
-              depends={"rate:modal_displacement": ("modal_velocity",)}),
+              depends={"rate:modal_displacement": ("modal_rate",),
+                       "rate:modal_velocity": ("motor_torque", "contact_force", "brake_torque",
+                                               "mesh_projection", "modal_rate")}),
         Stage("outputs", outputs, reads=("motor_torque", "contact_force", "brake_torque"),
               writes=("drivetrain_output", "gear_mesh_torque", "pinion_torque", "coupling_torque",
                       "reaction_moment", "kinetic_energy", "elastic_energy"),

@@ -94,20 +94,48 @@ def _dot(params, start, values):
 
 
 @njit(cache=True)
+def mesh_projections(q, qd, params, out):
+    """The modal sums the mesh state needs, into ``out`` (5): s_q·η [m], s_q·η̇ [m/s], w_g·η
+    [rad], w_p·η̇, w_g·η̇ [rad/s] (linear in the modal states)."""
+    m = int(params[1])
+    o = _offsets(m, int(params[2]), int(params[3]))
+    for k in range(5):
+        out[k] = 0.0
+    if not (_rates_need_mesh(params) or _loss_needs_mesh(params)):
+        return  # only the mesh state reads them
+    out[0] = _dot(params, o[6], q)
+    out[1] = _dot(params, o[6], qd)
+    if params[16] != 0.0:  # the gear angle sets the mesh stiffness
+        out[2] = _dot(params, o[10], q)
+    if params[13] != 0.0:  # the wheels' speeds set the tooth friction
+        out[3] = _dot(params, o[9], qd)
+        out[4] = _dot(params, o[10], qd)
+
+
+@njit(cache=True)
 def _mesh_state(q, qd, inputs, params):
     """The mesh: force F [N], friction torques T_f,p, T_f,g [N·m], deformation δ [m] and rate
     [m/s], elastic deflection d [m], k and ∂k/∂θ [N/m, N/m/rad], pinion and gear speeds [rad/s]."""
     m = int(params[1])
+    o = _offsets(m, int(params[2]), int(params[3]))
+    return _mesh_state_at(_dot(params, o[6], q), _dot(params, o[6], qd), _dot(params, o[10], q),
+                          _dot(params, o[9], qd), _dot(params, o[10], qd), inputs, params)
+
+
+@njit(cache=True)
+def _mesh_state_at(sq_q, sq_qd, wg_q, wp_qd, wg_qd, inputs, params):
+    """:func:`_mesh_state` from the modal sums of :func:`mesh_projections`."""
+    m = int(params[1])
     n_in = int(params[2])
     n_out = int(params[3])
     o = _offsets(m, n_in, n_out)
-    delta = _dot(params, o[6], q) + _dot(params, o[7], inputs)
-    rate = _dot(params, o[6], qd)
+    delta = sq_q + _dot(params, o[7], inputs)
+    rate = sq_qd
     stiffness = params[6]
     stiffness_slope = 0.0
     if params[16] != 0.0:
         stiffness, stiffness_slope = mesh_stiffness_at(
-            _dot(params, o[10], q), params[17], params[18], params[19], params[20], params[21])
+            wg_q, params[17], params[18], params[19], params[20], params[21])
     damping = params[7]
     if params[4] != 0.0:
         half = 0.5 * params[5]
@@ -122,8 +150,8 @@ def _mesh_state(q, qd, inputs, params):
     friction_gear = 0.0
     share = params[13]
     if share != 0.0:
-        pinion_speed = _dot(params, o[9], qd)
-        gear_speed = _dot(params, o[10], qd)
+        pinion_speed = wp_qd
+        gear_speed = wg_qd
         r_p = params[14]
         r_g = params[8]
         v_s = params[22]
@@ -163,6 +191,52 @@ def reduced_drivetrain_rates(q, qd, inputs, params, qdd):
         state = _mesh_state(q, qd, inputs, params)
         if mesh_rates:
             _add_mesh_rates(q, qd, inputs, params, qdd, state)
+        if mesh_loss:
+            loss = _add_mesh_loss(params, loss, state)
+    return loss
+
+
+@njit(cache=True)
+def modal_rates(q, qd, params, qdd):
+    """−Λ η − D η̇ into ``qdd``: the part of η̈ linear in the modal states."""
+    m = int(params[1])
+    o = _offsets(m, int(params[2]), int(params[3]))
+    o_lambda, o_damping = o[0], o[1]
+    diagonal = params[11] != 0.0
+    for i in range(m):
+        acc = -params[o_lambda + i] * q[i]
+        row = o_damping + i * m
+        if diagonal:
+            acc -= params[row + i] * qd[i]
+        else:
+            for j in range(m):
+                acc -= params[row + j] * qd[j]
+        qdd[i] = acc
+
+
+@njit(cache=True)
+def input_rates(projections, qd, inputs, params, qdd):
+    """η̈ − (−Λ η − D η̇) into ``qdd``: the input and mesh terms, from the modal sums of
+    :func:`mesh_projections`; and the loss power [W] as :func:`reduced_drivetrain_rates` gives it
+    (``qd`` for the modal damping's share)."""
+    m = int(params[1])
+    n_in = int(params[2])
+    o = _offsets(m, n_in, int(params[3]))
+    o_input = o[2]
+    for i in range(m):
+        acc = 0.0
+        row = o_input + i * n_in
+        for j in range(n_in):
+            acc += params[row + j] * inputs[j]
+        qdd[i] = acc
+    loss = _modal_loss(qd, params)
+    mesh_rates = _rates_need_mesh(params)
+    mesh_loss = _loss_needs_mesh(params)
+    if mesh_rates or mesh_loss:
+        state = _mesh_state_at(projections[0], projections[1], projections[2], projections[3],
+                               projections[4], inputs, params)
+        if mesh_rates:
+            _add_mesh_rates(qd, qd, inputs, params, qdd, state)
         if mesh_loss:
             loss = _add_mesh_loss(params, loss, state)
     return loss

@@ -26,7 +26,7 @@ import numpy as np
 
 from ..components.base import Hybrid, Kind
 from .layout import StateLayout
-from .sparsity import colour_columns, colour_groups, propagate_pattern
+from .sparsity import colour_columns, colour_groups, hub_pattern, propagate_pattern
 
 
 class AssemblyError(ValueError):
@@ -35,7 +35,8 @@ class AssemblyError(ValueError):
 
 # The header of I: where everything sits in the two arrays the compiled code receives.
 HEADER = ("sums", "descriptors", "kinds", "loops", "signals", "workspace", "jacobian_floats",
-          "jacobian_floats_size", "jacobian_ints", "jacobian_ints_size", "outputs", "output_columns")
+          "jacobian_floats_size", "jacobian_ints", "jacobian_ints_size", "outputs", "output_columns",
+          "hub_floats", "hub_floats_size", "hub_ints", "hub_ints_size")
 LOOP_HEADER = len(HEADER)  # then, per loop: offset and count of its zero ranges
 MAX_LOOPS = 6
 HEADER_SIZE = LOOP_HEADER + 2 * MAX_LOOPS
@@ -174,6 +175,7 @@ class System:
         self._lay_out_states()
         self._lay_out_signals()
         self._schedule()
+        self._lay_out_hubs()
         self._lay_out_events()
         self._lay_out_outputs()
         self._structure_jacobian()
@@ -344,13 +346,21 @@ class System:
             f_size += p.size + d.size
             i_size += l.size + x.size
         jacobian_floats = np.concatenate([self.scales(), np.zeros(n * n if self.has_linear else 0), [0.0]])
+        hubs = len(self.hub_slots)
+        # hub floats: scales, σ₀, held values, computed values, steps | E (n × H), G_y (H × n),
+        # G_σ (H × H), T (H × n); blocks outside their pattern are never written and stay 0
+        hub_floats = np.zeros(5 * hubs + 3 * n * hubs + hubs * hubs)
+        hub_floats[:hubs] = self.hub_scales
         header.update(workspace=f_size, jacobian_floats=f_size + 5 * n,
-                      jacobian_floats_size=jacobian_floats.size)
-        floats += [np.zeros(5 * n), jacobian_floats]
-        jacobian_ints = self._jacobian_ints()
+                      jacobian_floats_size=jacobian_floats.size,
+                      hub_floats=f_size + 5 * n + jacobian_floats.size, hub_floats_size=hub_floats.size)
+        floats += [np.zeros(5 * n), jacobian_floats, hub_floats]
+        jacobian_ints, hub_ints = self._jacobian_ints()
         header.update(jacobian_ints=i_size, jacobian_ints_size=jacobian_ints.size,
-                      outputs=i_size + jacobian_ints.size, output_columns=self.output_indices.size)
-        ints += [jacobian_ints, self.output_sources, self.output_indices]
+                      hub_ints=i_size + jacobian_ints.size, hub_ints_size=hub_ints.size,
+                      outputs=i_size + jacobian_ints.size + hub_ints.size,
+                      output_columns=self.output_indices.size)
+        ints += [jacobian_ints, hub_ints, self.output_sources, self.output_indices]
         self.F = np.ascontiguousarray(np.concatenate(floats), dtype=np.float64)
         self.I = np.ascontiguousarray(np.concatenate(
             [np.array(list(header.values()), dtype=np.int64), loop_header,
@@ -368,25 +378,42 @@ class System:
             self.tables.append(KindTables(kind, self._by_kind[kind.name], p, l, x, d,
                                           self._event_offsets[index]))
 
-    def _jacobian_ints(self) -> np.ndarray:
-        """[has linear stages, colours, column pointers (colours + 1), number of columns,
-        columns by colour, row pointers by column (n + 1), rows]."""
-        n = self.state_count
+    def _jacobian_ints(self) -> tuple[np.ndarray, np.ndarray]:
+        """Jacobian ints: [has linear stages, colours, columns (n + H), column pointers
+        (colours + 1), number of coloured columns, columns by colour, row pointers by column
+        (n + H + 1), rows (a rate i < n or the hub n + k)].
+
+        Hub ints: [H, sites, site pointers (sites + 1), hub slots (H), then per hub as pointers
+        (H + 1) and indices: the states of T's row, the hubs of G_σ's row, the rates of E's
+        column]."""
+        n, hubs = self.state_count, len(self.hub_slots)
         groups = colour_groups(self.colours)
         columns = np.concatenate(groups) if groups else np.zeros(0, np.int64)
         pointers = np.cumsum([0] + [len(g) for g in groups])
-        pattern = self.nonlinear_pattern.copy()
-        pattern[self.quadrature] = False
-        row_pointers = np.zeros(n + 1, dtype=np.int64)
+        rows_pattern = np.vstack([self.jacobian_rows, self.hub_rows & ~self.hub_linear[:, None]])
+        row_pointers = np.zeros(n + hubs + 1, dtype=np.int64)
         rows = []
-        for j in range(n):
-            hit = np.flatnonzero(pattern[:, j])
+        for j in range(n + hubs):
+            hit = np.flatnonzero(rows_pattern[:, j])
             rows.append(hit)
             row_pointers[j + 1] = row_pointers[j] + hit.size
-        return np.concatenate([
-            [1 if self.has_linear else 0, len(groups)], pointers, [columns.size], columns,
+        jacobian_ints = np.concatenate([
+            [1 if self.has_linear else 0, len(groups), n + hubs], pointers, [columns.size], columns,
             row_pointers, np.concatenate(rows) if rows else [],
         ]).astype(np.int64)
+
+        def pointed(lists):
+            sizes = np.cumsum([0] + [len(entry) for entry in lists])
+            return [sizes] + [np.asarray(entry, dtype=np.int64) for entry in lists]
+
+        total = self.hub_states
+        chained = [np.flatnonzero(self.hub_rows[h, n:]) for h in range(hubs)]
+        readers = [np.flatnonzero(self.jacobian_rows[:, n + h]) for h in range(hubs)]
+        hub_ints = np.concatenate(
+            [[hubs, len(self.hub_site_pointers) - 1], self.hub_site_pointers, self.hub_slots]
+            + pointed([np.flatnonzero(total[h]) for h in range(hubs)]) + pointed(chained)
+            + pointed(readers)).astype(np.int64)
+        return jacobian_ints, hub_ints
 
     def jacobian_floats(self) -> np.ndarray:
         """The view of F holding scales, the constant block of linear stages and the counter."""
@@ -433,6 +460,45 @@ class System:
                 stages.append((k, stage, reads, writes))
         sums = set(range(1, self.sum_count))
         self.schedule = order_stages(stages, sums, self.signal_names)
+
+    def _lay_out_hubs(self) -> None:
+        """The hub slots (see :mod:`.sparsity`) in schedule order, their FD scales and the steps
+        that write them (each step a pin site of the compiled evaluation)."""
+        from .schedule import Loop
+
+        self.hub_slots, self.hub_scales, self.hub_sites, self.hub_site_pointers = [], [], {}, [0]
+        self.hub_linear = []
+        for entry in self.schedule:
+            steps = entry.body + [entry.closing] if isinstance(entry, Loop) else [entry]
+            for step in steps:
+                stage = step.stage
+                if not stage.hubs:
+                    continue
+                kind = self.kinds[step.kind]
+                if isinstance(entry, Loop):
+                    raise AssemblyError(f"{kind.name}.{stage.name}: hub signals inside an "
+                                        f"algebraic loop are not supported")
+                for port, scale in stage.hubs.items():
+                    if port not in stage.writes or kind.port(port).direction != "out":
+                        raise AssemblyError(f"{kind.name}.{stage.name}: hub {port!r} must be an "
+                                            f"out port the stage writes")
+                    if not np.all(np.asarray(scale, dtype=float) > 0.0):
+                        raise AssemblyError(f"{kind.name}.{stage.name}: hub {port!r} needs a "
+                                            f"positive typical magnitude, got {scale!r}")
+                if stage.hubs_linear and stage.reads:
+                    raise AssemblyError(f"{kind.name}.{stage.name}: linear hubs depend on the own "
+                                        f"states only; the stage reads {list(stage.reads)}")
+                for instance in self._by_kind[kind.name]:
+                    if not stage.serves(instance):
+                        continue
+                    for port, scale in stage.hubs.items():
+                        first, count = self.port_slots[(id(instance), port)]
+                        self.hub_slots += range(first, first + count)
+                        scales = np.broadcast_to(np.asarray(scale, dtype=float), (count,))
+                        self.hub_scales += scales.tolist()
+                        self.hub_linear += [stage.hubs_linear] * count
+                self.hub_sites[id(step)] = len(self.hub_site_pointers) - 1
+                self.hub_site_pointers.append(len(self.hub_slots))
 
     # --- events ---------------------------------------------------------------------------
     def _lay_out_events(self) -> None:
@@ -508,8 +574,21 @@ class System:
         full, nonlinear = propagate_pattern(self)
         self.pattern = full
         self.nonlinear_pattern = nonlinear
-        rows = ~self.quadrature
-        self.colours = colour_columns(nonlinear[rows])
+        n, hubs = self.state_count, len(self.hub_slots)
+        rates, hub_rows = hub_pattern(self)
+        rates[self.quadrature] = False
+        self.jacobian_rows, self.hub_rows = rates, hub_rows
+        # T's pattern: what each hub depends on through the hubs before it
+        self.hub_states = hub_rows[:, :n].copy()
+        for h in range(hubs):
+            for k in np.flatnonzero(hub_rows[h, n:]):
+                if k >= h:
+                    raise AssemblyError(f"hub {self.signal_names[self.hub_slots[h]]!r} depends on "
+                                        f"a hub written after it")
+                self.hub_states[h] |= self.hub_states[k]
+        # the rows of linear hubs are a constant block (filled once): no finite differences
+        self.hub_linear = np.array(self.hub_linear, dtype=bool)
+        self.colours = colour_columns(np.vstack([rates, hub_rows[~self.hub_linear]]))
         self.has_linear = any(stage.linear for kind in self.kinds for stage in kind.stages)
 
     def instance_states(self, instance: Instance) -> range:

@@ -32,6 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .chain_rule import hold, hub_blocks, join_hubs
 from .schedule import Loop, flatten
 
 FD_STEP = 1.49e-8  # √(machine ε): relative increment of the finite-difference Jacobian
@@ -51,7 +52,7 @@ def _kernel_name(kind_index: int, stage) -> str:
     return f"_k{kind_index}_{stage.name}"
 
 
-def _calls(steps, indent, linear_guard=True):
+def _calls(steps, indent, linear_guard=True, sites=None):
     lines = []
     for step in steps:
         name = _kernel_name(step.kind, step.stage)
@@ -65,6 +66,9 @@ def _calls(steps, indent, linear_guard=True):
             lines.append(f"{indent}    {call}")
         else:
             lines.append(f"{indent}{call}")
+        if sites is not None and id(step) in sites:
+            lines.append(f"{indent}if pin:")
+            lines.append(f"{indent}    _hold(S, HI, HV, {sites[id(step)]}, pin)")
     return lines
 
 
@@ -110,8 +114,9 @@ def _unpack(kinds, indent="    ") -> list[str]:
     return [f"{indent}p{k}, l{k}, x{k}, d{k} = _tables(F, I, {k})" for k in kinds]
 
 
-def _schedule_lines(schedule, chosen=None) -> list[str]:
-    """The calls of the schedule (only the ``chosen`` steps, if given), loops as for loops."""
+def _schedule_lines(schedule, chosen=None, sites=None) -> list[str]:
+    """The calls of the schedule (only the ``chosen`` steps, if given), loops as for loops; with
+    ``sites``, the hubs held after the steps that write them."""
     lines = []
     q = 0
     for entry in schedule:
@@ -125,7 +130,7 @@ def _schedule_lines(schedule, chosen=None) -> list[str]:
                 lines += _calls(entry.body, "        ")
             q += 1
         elif chosen is None or id(entry) in chosen:
-            lines += _calls([entry], "    ")
+            lines += _calls([entry], "    ", sites=sites)
     return lines
 
 
@@ -151,6 +156,7 @@ def source(system) -> tuple[str, dict]:
         kernels[_kernel_name(step.kind, step.stage)] = step.stage.kernel
     for k in system.event_kinds:
         kernels[f"_k{k}_events"] = system.kinds[k].event_kernel
+    kernels.update(_hold=hold, _hub_blocks=hub_blocks, _join_hubs=join_hubs)
     stamp = [f"# {name} = {_fingerprint(kernel)}" for name, kernel in sorted(kernels.items())]
     steps = flatten(system.schedule)
     evaluated = _kinds_of(steps)
@@ -188,29 +194,38 @@ def source(system) -> tuple[str, dict]:
         "",
         "",
         "@njit(cache=True)",
-        f"def _evaluate_in(t, y, dydt, I, full, skip_linear, S, {tables}):",
-        "    # the tables come in as views: slicing them costs about as much as the physics, so",
-        "    # the callers that evaluate many times (sample, jacobian) slice them once",
-        "    for s in range(I[0]):",
-        "        S[s] = 0.0",
-        *_schedule_lines(system.schedule),
+        "def _hubs(F, I):",
+        f"    HV = F[I[{h['hub_floats']}]:I[{h['hub_floats']}] + I[{h['hub_floats_size']}]]",
+        f"    HI = I[I[{h['hub_ints']}]:I[{h['hub_ints']}] + I[{h['hub_ints_size']}]]",
+        "    return HI, HV",
         "",
         "",
         "@njit(cache=True)",
-        "def _evaluate(t, y, dydt, F, I, full, skip_linear):",
+        f"def _evaluate_in(t, y, dydt, I, full, skip_linear, pin, HI, HV, S, {tables}):",
+        "    # the tables come in as views: slicing them costs about as much as the physics, so",
+        "    # the callers that evaluate many times (sample, jacobian) slice them once.",
+        "    # pin: 0 plain, 1 note the hubs' computed values, 2 also hold them (the Jacobian)",
+        "    for s in range(I[0]):",
+        "        S[s] = 0.0",
+        *_schedule_lines(system.schedule, sites=system.hub_sites),
+        "",
+        "",
+        "@njit(cache=True)",
+        "def _evaluate(t, y, dydt, F, I, full, skip_linear, pin):",
         f"    S = F[:I[{h['signals']}]]",
+        "    HI, HV = _hubs(F, I)",
         *_unpack(evaluated),
-        f"    _evaluate_in(t, y, dydt, I, full, skip_linear, S, {tables})",
+        f"    _evaluate_in(t, y, dydt, I, full, skip_linear, pin, HI, HV, S, {tables})",
         "",
         "",
         "@njit(cache=True)",
         "def evaluate(t, y, dydt, u, full):",
-        "    _evaluate(t, y, dydt, u[0], u[1], full, False)",
+        "    _evaluate(t, y, dydt, u[0], u[1], full, False, 0)",
         "",
         "",
         "@njit(cache=True)",
         "def rhs(t, y, dydt, u):",
-        "    _evaluate(t, y, dydt, u[0], u[1], False, False)",
+        "    _evaluate(t, y, dydt, u[0], u[1], False, False, 0)",
         "",
         "",
         "@njit(cache=True)",
@@ -242,9 +257,10 @@ def source(system) -> tuple[str, dict]:
         f"    o = I[{h['outputs']}]",
         f"    columns = I[{h['output_columns']}]",
         f"    S = F[:I[{h['signals']}]]",
+        "    HI, HV = _hubs(F, I)",
         *_unpack(evaluated),
         "    for i in range(times.shape[0]):",
-        f"        _evaluate_in(times[i], states[i], rates, I, True, False, S, {tables})",
+        f"        _evaluate_in(times[i], states[i], rates, I, True, False, 0, HI, HV, S, {tables})",
         "        for c in range(columns):",
         "            if I[o + c] == 0:",
         "                out[first + i, c] = F[I[o + columns + c]]",
@@ -254,11 +270,16 @@ def source(system) -> tuple[str, dict]:
         "",
         "@njit(cache=True)",
         "def jacobian(t, y, yp, J, u):",
+        "    # columns are the states, then the hubs (held at σ₀ + step); rows the rates, then the",
+        "    # hubs' computed values: D, G_y, E, G_σ by one coloured difference, joined by the chain rule",
         "    F, I = u[0], u[1]",
         "    n = y.shape[0]",
         f"    W = F[I[{h['workspace']}]:I[{h['workspace']}] + 5 * n]",
         f"    JF = F[I[{h['jacobian_floats']}]:I[{h['jacobian_floats']}] + I[{h['jacobian_floats_size']}]]",
         f"    JI = I[I[{h['jacobian_ints']}]:I[{h['jacobian_ints']}] + I[{h['jacobian_ints_size']}]]",
+        "    HI, HV = _hubs(F, I)",
+        "    hubs = HI[0]",
+        "    scales, sigma, held, computed, hub_steps, E, G_y, G_s, _ = _hub_blocks(HI, HV, n)",
         "    base = W[n:2 * n]",
         "    perturbed = W[2 * n:3 * n]",
         "    shifted = W[3 * n:4 * n]",
@@ -270,26 +291,52 @@ def source(system) -> tuple[str, dict]:
         "            J[i, j] = 0.0",
         f"    S = F[:I[{h['signals']}]]",
         *_unpack(evaluated),
-        f"    _evaluate_in(t, y, base, I, False, skip, S, {tables})",
+        "    noting = 1 if hubs else 0",
+        "    holding = 2 if hubs else 0",
+        f"    _evaluate_in(t, y, base, I, False, skip, noting, HI, HV, S, {tables})",
+        "    for k in range(hubs):",
+        "        sigma[k] = computed[k]",
+        "        held[k] = computed[k]",
         "    colours = JI[1]",
-        "    cptr = JI[2:3 + colours]",
-        "    ncols = JI[3 + colours]",
-        "    cols = JI[4 + colours:4 + colours + ncols]",
-        "    rptr = JI[4 + colours + ncols:5 + colours + ncols + n]",
-        "    rows = JI[5 + colours + ncols + n:]",
+        "    width = JI[2]",
+        "    cptr = JI[3:4 + colours]",
+        "    ncols = JI[4 + colours]",
+        "    cols = JI[5 + colours:5 + colours + ncols]",
+        "    rptr = JI[5 + colours + ncols:6 + colours + ncols + width]",
+        "    rows = JI[6 + colours + ncols + width:]",
         "    for c in range(colours):",
         "        for q in range(cptr[c], cptr[c + 1]):",
         "            j = cols[q]",
-        f"            h = {FD_STEP!r} * max(abs(y[j]), JF[j])",
-        "            steps[j] = h",
-        "            shifted[j] = y[j] + h",
-        f"        _evaluate_in(t, shifted, perturbed, I, False, skip, S, {tables})",
+        "            if j < n:",
+        f"                steps[j] = {FD_STEP!r} * max(abs(y[j]), JF[j])",
+        "                shifted[j] = y[j] + steps[j]",
+        "            else:",
+        f"                hub_steps[j - n] = {FD_STEP!r} * max(abs(sigma[j - n]), scales[j - n])",
+        "                held[j - n] = sigma[j - n] + hub_steps[j - n]",
+        f"        _evaluate_in(t, shifted, perturbed, I, False, skip, holding, HI, HV, S, {tables})",
         "        for q in range(cptr[c], cptr[c + 1]):",
         "            j = cols[q]",
+        "            step = steps[j] if j < n else hub_steps[j - n]",
         "            for r in range(rptr[j], rptr[j + 1]):",
         "                i = rows[r]",
-        "                J[i, j] = (perturbed[i] - base[i]) / steps[j]",
-        "            shifted[j] = y[j]",
+        "                if i < n:",
+        "                    value = (perturbed[i] - base[i]) / step",
+        "                    if j < n:",
+        "                        J[i, j] = value",
+        "                    else:",
+        "                        E[i, j - n] = value",
+        "                else:",
+        "                    value = (computed[i - n] - sigma[i - n]) / step",
+        "                    if j < n:",
+        "                        G_y[i - n, j] = value",
+        "                    else:",
+        "                        G_s[i - n, j - n] = value",
+        "            if j < n:",
+        "                shifted[j] = y[j]",
+        "            else:",
+        "                held[j - n] = sigma[j - n]",
+        "    if hubs:",
+        "        _join_hubs(J, HI, HV, n)",
         "    if skip:",
         "        for i in range(n):",
         "            for j in range(n):",
@@ -309,11 +356,11 @@ def source(system) -> tuple[str, dict]:
         "    shifted = W[3 * n:4 * n]",
         "    for j in range(n):",
         "        shifted[j] = y[j]",
-        "    _evaluate(t, y, base, F, I, False, False)",
+        "    _evaluate(t, y, base, F, I, False, False, 0)",
         "    for j in range(n):",
         f"        h = {FD_STEP!r} * max(abs(y[j]), JF[j])",
         "        shifted[j] = y[j] + h",
-        "        _evaluate(t, shifted, perturbed, F, I, False, False)",
+        "        _evaluate(t, shifted, perturbed, F, I, False, False, 0)",
         "        for i in range(n):",
         "            J[i, j] = (perturbed[i] - base[i]) / h",
         "        shifted[j] = y[j]",
@@ -357,31 +404,49 @@ def userdata(system) -> tuple:
 
 
 def fill_linear_block(compiled: Compiled, system, data) -> None:
-    """Compute once the Jacobian block of the linear stages into the system's arrays.
+    """Compute once the constant Jacobian blocks into the system's arrays: the linear stages'
+    block and the rows of the linear hubs (G_y).
 
-    The linear stages' contribution to the rates, f_all(y) − f_without(y), is linear in y, so its
-    derivative is exact from one difference per column at any state and step (y = 0, step = each
-    state's typical scale).
+    The linear stages' contribution to the rates, f_all(y) − f_without(y), and a linear hub's
+    value are linear in y, so their derivatives are exact from one difference per column at any
+    state and step (y = 0, step = each state's typical scale).
     """
-    if not system.has_linear:
+    linear_hubs = np.flatnonzero(system.hub_linear) if len(system.hub_slots) else np.zeros(0, int)
+    if not system.has_linear and not linear_hubs.size:
         return
     n = system.state_count
     evaluate = compiled.module._evaluate
     floats, ints = (np.array(a, copy=True) for a in data)
     with_all, without = np.zeros(n), np.zeros(n)
+    hub_start = system.header["hub_floats"]
+    hubs = len(system.hub_slots)
+    computed = floats[hub_start + 3 * hubs:hub_start + 4 * hubs]
 
     def part(y):
-        evaluate(0.0, y, with_all, floats, ints, False, False)
-        evaluate(0.0, y, without, floats, ints, False, True)
-        return with_all - without
+        evaluate(0.0, y, with_all, floats, ints, False, False, 1 if hubs else 0)
+        noted = computed[linear_hubs].copy()
+        if not system.has_linear:
+            return None, noted
+        evaluate(0.0, y, without, floats, ints, False, True, 0)
+        return with_all - without, noted
 
     y = np.zeros(n)
-    base = part(y)
+    base, base_hubs = part(y)
     block = np.zeros((n, n))
+    hub_block = np.zeros((linear_hubs.size, n))
     scales = system.scales()
     for j in range(n):
         y[j] = scales[j]
-        block[:, j] = (part(y) - base) / scales[j]
+        rates, noted = part(y)
+        if rates is not None:
+            block[:, j] = (rates - base) / scales[j]
+        hub_block[:, j] = (noted - base_hubs) / scales[j]
         y[j] = 0.0
-    block[system.quadrature] = 0.0
-    system.jacobian_floats()[n:n + n * n] = block.ravel()
+    if system.has_linear:
+        block[system.quadrature] = 0.0
+        system.jacobian_floats()[n:n + n * n] = block.ravel()
+    if linear_hubs.size:
+        # G_y's rows of the linear hubs, within their pattern (elsewhere exact zeros anyway)
+        g_y = system.F[hub_start + 5 * hubs + n * hubs:hub_start + 5 * hubs + 2 * n * hubs]
+        g_y = g_y.reshape(hubs, n)
+        g_y[linear_hubs] = np.where(system.hub_rows[linear_hubs, :n], hub_block, 0.0)

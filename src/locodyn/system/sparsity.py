@@ -5,6 +5,18 @@ depend on all the signals it reads and all its own states; following the schedul
 nothing changes) gives, for every rate, the states it can depend on. Columns that share no row can
 be perturbed together in one evaluation of a finite-difference Jacobian: a greedy colouring of the
 column intersection graph (networkx) groups them.
+
+Hub signals (``Stage.hubs``) split that structure. A drive's speed is a sum over all its modal
+states and is read by the traction circuit, the contacts and, through the load transfer, by every
+wheelset: every row that reads it depends on all of those states, so they all share rows and each
+needs a colour of its own. Held at a given value σ instead, a hub cuts those paths: the rates
+depend on the states directly (D = ∂f/∂y at fixed σ) and on σ (E = ∂f/∂σ), and each hub on the
+states (G_y) and on the hubs written before it (G_σ). With σ(y) the values the evaluation computes,
+
+    J = D + E T,  T = dσ/dy = G_y + G_σ T  (forward substitution, G_σ strictly lower triangular),
+
+and every block is a sparse finite difference of its own: hubs are columns (perturbed while held)
+and rows (their computed values) beside the states.
 """
 
 from __future__ import annotations
@@ -20,13 +32,24 @@ def propagate_pattern(system):
 
     ``nonlinear`` leaves out the contributions of linear stages (their block is constant).
     """
-    return _pattern(system, skip_linear=False), _pattern(system, skip_linear=True)
+    return _pattern(system, skip_linear=False)[0], _pattern(system, skip_linear=True)[0]
 
 
-def _pattern(system, skip_linear):
+def hub_pattern(system):
+    """(rates, hubs): the nonlinear patterns with the hubs held, rows = rates and hubs' computed
+    values, columns = states then hubs (n + H)."""
+    return _pattern(system, skip_linear=True, hubs=True)
+
+
+def _pattern(system, skip_linear, hubs=False):
     n = system.state_count
-    slots = np.zeros((len(system.signal_names), n), dtype=bool)
-    rows = np.zeros((n, n), dtype=bool)
+    hub_index = {slot: h for h, slot in enumerate(system.hub_slots)} if hubs else {}
+    width = n + len(hub_index)
+    slots = np.zeros((len(system.signal_names), width), dtype=bool)
+    rows = np.zeros((n, width), dtype=bool)
+    hub_rows = np.zeros((len(hub_index), width), dtype=bool)
+    for slot, h in hub_index.items():
+        slots[slot, n + h] = True
     by_kind = [system.instances_of(kind) for kind in system.kinds]
 
     def own_blocks(instance):
@@ -39,7 +62,7 @@ def _pattern(system, skip_linear):
         return blocks
 
     def dependencies(instance, stage, names, blocks):
-        depends = np.zeros(n, dtype=bool)
+        depends = np.zeros(width, dtype=bool)
         for name in names:
             if name in blocks:
                 depends[blocks[name].start:blocks[name].stop] = True
@@ -64,8 +87,10 @@ def _pattern(system, skip_linear):
                            if port in stage.depends else everything)
                 first, count = system.port_slots[(id(instance), port)]
                 for slot in range(first, first + count):
-                    if (depends & ~slots[slot]).any():
-                        slots[slot] |= depends
+                    # a hub keeps its own column; what it is computed from is its row
+                    target = hub_rows[hub_index[slot]] if slot in hub_index else slots[slot]
+                    if (depends & ~target).any():
+                        target |= depends
                         changed = True
             if stage.role != "rate":
                 continue
@@ -93,7 +118,7 @@ def _pattern(system, skip_linear):
                 changed |= run(entry)
         if not changed:
             break
-    return rows
+    return rows, hub_rows
 
 
 def colour_columns(pattern: np.ndarray) -> np.ndarray:

@@ -705,8 +705,9 @@ def _drive(b: SystemBuilder, vehicle: Vehicle, operation: Operation, wheelset: i
         "output_coupling": reduced.output_index("coupling_torque") if "coupling_torque" in names else -1,
         "speed_ratio": reduced.speed_ratio,
         "reflected_inertia": reduced.reflected_inertia, "wheel_radius": radius,
-    }, coords=coords, sizes={"modes": reduced.mode_count, "outputs": n_out},
-        data=np.concatenate([packed, np.zeros(n_in + n_out)]),
+    }, coords=coords, sizes={"modes": reduced.mode_count, "outputs": n_out,
+                             "modal_rates": 2 * reduced.mode_count},
+        data=np.concatenate([packed, np.zeros(n_in + n_out + reduced.mode_count)]),
         scales={"modal_displacement": displacement, "modal_velocity": velocity},
         entries={"drivetrain_output": entries}, extra=reduced)
 
