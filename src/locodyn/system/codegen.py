@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from .chain_rule import hold, hub_blocks, join_hubs
+from .views import tables as kind_tables
 from .schedule import Loop, flatten
 
 FD_STEP = 1.49e-8  # √(machine ε): relative increment of the finite-difference Jacobian
@@ -156,7 +157,8 @@ def source(system) -> tuple[str, dict]:
         kernels[_kernel_name(step.kind, step.stage)] = step.stage.kernel
     for k in system.event_kinds:
         kernels[f"_k{k}_events"] = system.kinds[k].event_kernel
-    kernels.update(_hold=hold, _hub_blocks=hub_blocks, _join_hubs=join_hubs)
+    kernels.update(_hold=hold, _hub_blocks=hub_blocks, _join_hubs=join_hubs,
+                   _tables=kind_tables)
     stamp = [f"# {name} = {_fingerprint(kernel)}" for name, kernel in sorted(kernels.items())]
     steps = flatten(system.schedule)
     evaluated = _kinds_of(steps)
@@ -172,17 +174,6 @@ def source(system) -> tuple[str, dict]:
         *stamp,
         "import numpy as np",
         "from numba import njit",
-        "",
-        "",
-        "@njit(cache=True)",
-        "def _tables(F, I, k):",
-        "    h = I[1] + 9 * k",
-        "    n = I[h + 1]",
-        "    p = F[I[h]:I[h] + n * I[h + 2]].reshape((n, I[h + 2]))",
-        "    l = I[I[h + 3]:I[h + 3] + n * I[h + 4]].reshape((n, I[h + 4]))",
-        "    x = I[I[h + 5]:I[h + 5] + n]",
-        "    d = F[I[h + 6]:I[h + 6] + I[h + 7]]",
-        "    return p, l, x, d",
         "",
         "",
         "@njit(cache=True)",
@@ -202,8 +193,7 @@ def source(system) -> tuple[str, dict]:
         "",
         "@njit(cache=True)",
         f"def _evaluate_in(t, y, dydt, I, full, skip_linear, pin, HI, HV, S, {tables}):",
-        "    # the tables come in as views: slicing them costs about as much as the physics, so",
-        "    # the callers that evaluate many times (sample, jacobian) slice them once.",
+        "    # the tables come in as views (made once by the callers that evaluate many times)",
         "    # pin: 0 plain, 1 note the hubs' computed values, 2 also hold them (the Jacobian)",
         "    for s in range(I[0]):",
         "        S[s] = 0.0",
