@@ -10,11 +10,12 @@ run, a warm-up run first in each, so compiling is not timed) and prints, per sce
   value;
 - currents, motor torques, creep forces and gear-mesh torque: the largest difference away from
   the events (50 ms either side) and overall;
-- the real-time factor of each pair of runs and the ratio current/previous, pair by pair;
+- the real-time factor of each pair of runs (with --runs K, the best of K runs in each process)
+  and the ratio current/previous, pair by pair;
 - speed and distance of the current code at a tenfold tighter rtol against its own run: the
   integration error, the yardstick for the differences.
 
-Usage: python benchmarks/compare_previous.py [--revision REV] [--pairs N] [--scenarios A,B]
+Usage: python benchmarks/compare_previous.py [--revision REV] [--pairs N] [--runs K] [--scenarios A,B]
 """
 
 from __future__ import annotations
@@ -42,22 +43,25 @@ def _recording(self):
     made.append(self)
 _controller.Controller.__post_init__ = _recording
 
-name, target = sys.argv[1], sys.argv[2]
-if len(sys.argv) > 3:                # a tighter tolerance: rtol divided by argv[3]
+name, target, runs = sys.argv[1], sys.argv[2], int(sys.argv[3])
+if len(sys.argv) > 4:                # a tighter tolerance: rtol divided by argv[4]
     import tomllib
     from locodyn.scenario import builtin_scenarios, parse_scenario
     data = tomllib.loads(builtin_scenarios()[name].read_text(encoding="utf-8"))
-    data.setdefault("solver", {})["rtol"] = parse_scenario(data).solver.rtol / float(sys.argv[3])
+    data.setdefault("solver", {})["rtol"] = parse_scenario(data).solver.rtol / float(sys.argv[4])
     name = data
 locodyn.run(name)                    # warm-up: compile or load the cache
-made.clear()
-ds = locodyn.run(name)
+walls = []
+for _ in range(runs):                # the best of several runs: less of the machine's noise
+    made.clear()
+    ds = locodyn.run(name)
+    walls.append(ds.attrs["wall_time"])
 variables = ["speed", "distance", "armature_current", "motor_torque", "contact_force_longitudinal",
              "gear_mesh_torque", "line_current"]
 np.savez(target, time=ds.time.values, events=np.array([t for t, _ in made[-1].log]),
          names=np.array([what for _, what in made[-1].log]),
          **{v: ds[v].values for v in variables if v in ds})
-print(json.dumps({"wall_time": ds.attrs["wall_time"], "simulated": float(ds.time[-1])}))
+print(json.dumps({"wall_time": min(walls), "simulated": float(ds.time[-1])}))
 """
 
 VARIABLES = ("armature_current", "motor_torque", "contact_force_longitudinal", "gear_mesh_torque",
@@ -79,10 +83,11 @@ def install(revision: str, folder: Path) -> Path:
     return python
 
 
-def run(python: str, scenario: str, target: Path, cache: Path, tighter: float | None = None) -> dict:
+def run(python: str, scenario: str, target: Path, cache: Path, tighter: float | None = None,
+        runs: int = 1) -> dict:
     env = dict(os.environ, NUMBA_CACHE_DIR=str(cache))
     extra = [] if tighter is None else [str(tighter)]
-    out = subprocess.run([python, "-c", HARNESS, scenario, str(target), *extra], check=True,
+    out = subprocess.run([python, "-c", HARNESS, scenario, str(target), str(runs), *extra], check=True,
                          capture_output=True, text=True, env=env, cwd=target.parent)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
@@ -115,6 +120,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--revision", default="8f19e15", help="git revision to compare against")
     parser.add_argument("--pairs", type=int, default=5, help="pairs of timed runs per scenario")
+    parser.add_argument("--runs", type=int, default=1,
+                        help="timed runs in each process of a pair, the best one counted")
     parser.add_argument("--scenarios", default="eu07-startup,eu07-heavy-wet,eu07-flexible-slip")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory(prefix="locodyn-previous-") as folder:
@@ -128,7 +135,8 @@ def main() -> None:
             for pair in range(args.pairs):
                 for label, python in (("previous", previous_python), ("current", current_python)):
                     target = folder / f"{label}-{scenario}.npz"
-                    timing = run(str(python), scenario, target, folder / f"cache-{label}")
+                    timing = run(str(python), scenario, target, folder / f"cache-{label}",
+                                 runs=args.runs)
                     factors[label].append(timing["simulated"] / timing["wall_time"])
                     if pair == 0:
                         with np.load(target) as data:
@@ -148,8 +156,8 @@ def main() -> None:
                       f"({error / np.abs(saved['current'][name]).max():.2e} of its largest value), "
                       f"the integration error the differences above compare with")
             ratios = np.array(factors["current"]) / np.array(factors["previous"])
-            print(f"  real-time factor previous: {', '.join(f'{f:.0f}' for f in factors['previous'])}")
-            print(f"  real-time factor current:  {', '.join(f'{f:.0f}' for f in factors['current'])}")
+            print(f"  real-time factor previous: {', '.join(f'{f:.3g}' for f in factors['previous'])}")
+            print(f"  real-time factor current:  {', '.join(f'{f:.3g}' for f in factors['current'])}")
             print(f"  ratio current/previous pair by pair: {', '.join(f'{r:.2f}' for r in ratios)}; "
                   f"median {np.median(ratios):.2f}, best-to-best "
                   f"{max(factors['current']) / max(factors['previous']):.2f}")
