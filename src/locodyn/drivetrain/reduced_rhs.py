@@ -244,25 +244,15 @@ def input_rates(projections, qd, inputs, params, qdd):
 
 @njit(cache=True)
 def _linear_rates(q, qd, inputs, params, qdd):
-    """−Λ η − D η̇ + G u into ``qdd``."""
+    """−Λ η − D η̇ + G u into ``qdd`` (the input terms added in the same order as ever)."""
+    modal_rates(q, qd, params, qdd)
     m = int(params[1])
     n_in = int(params[2])
-    n_out = int(params[3])
-    o = _offsets(m, n_in, n_out)
-    o_lambda, o_damping, o_input = o[0], o[1], o[2]
-    diagonal = params[11] != 0.0
+    o_input = _offsets(m, n_in, int(params[3]))[2]
     for i in range(m):
-        acc = -params[o_lambda + i] * q[i]
-        row = o_damping + i * m
-        if diagonal:
-            acc -= params[row + i] * qd[i]
-        else:
-            for j in range(m):
-                acc -= params[row + j] * qd[j]
         row = o_input + i * n_in
         for j in range(n_in):
-            acc += params[row + j] * inputs[j]
-        qdd[i] = acc
+            qdd[i] += params[row + j] * inputs[j]
 
 
 @njit(cache=True)
