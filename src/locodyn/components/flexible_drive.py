@@ -8,16 +8,16 @@ vibration, the series-motor coupling and adhesion interact; the relays see the r
 
 Data blob per instance: the packed model (``ReducedDrivetrain.pack()``), then work room for its
 inputs (motor torque, left and right contact force), its outputs and its modal accelerations.
+The wheel speeds do not depend on the inputs (the static correction acts on displacement outputs
+only), so they are evaluated from the output rows C_q, C_v alone before the motor torque is
+known; the rigid rotation's motor speed, which the relays watch, is a stage of its own, so the
+event function evaluates nothing else of the drive. The energies feed only the results and are
+evaluated with the outputs.
 
-For the Jacobian, the rates are split: the part linear in the modal states (η̇, −Λ η − D η̇) is
-a linear stage adding into a sum (a constant block), and the mesh sees the modal states only
-through five modal sums, hub signals linear in the states; so the finite differences need no
-column per mode. The wheel speeds do not
-depend on the inputs (the static correction acts on displacement outputs only), so they are
-evaluated from the output rows C_q, C_v alone before the motor torque is known; the rigid
-rotation's motor speed, which the relays watch, is a stage of its own, so the event function
-evaluates nothing else of the drive. The energies feed only the results and are evaluated with
-the outputs.
+For the Jacobian the rates are split: the part linear in the modal states (η̇, −Λ η − D η̇) is
+a linear stage adding into a sum (a constant block), and the speeds and the mesh see the modal
+states only through modal sums that are hub signals linear in the states; so the finite
+differences need no column per mode.
 
 A friction brake's torque T on the wheelset enters as T/(2r) added to each wheel's contact-force
 input: the same torque about the axle, as the tangential force of a tread brake block at the rim
