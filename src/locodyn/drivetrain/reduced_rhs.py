@@ -175,7 +175,7 @@ def reduced_drivetrain_rhs(q, qd, inputs, params, qdd):
     """
     _linear_rates(q, qd, inputs, params, qdd)
     if _rates_need_mesh(params):
-        _add_mesh_rates(q, qd, inputs, params, qdd, _mesh_state(q, qd, inputs, params))
+        _add_mesh_rates(params, qdd, _mesh_state(q, qd, inputs, params))
 
 
 @njit(cache=True)
@@ -190,7 +190,7 @@ def reduced_drivetrain_rates(q, qd, inputs, params, qdd):
     if mesh_rates or mesh_loss:
         state = _mesh_state(q, qd, inputs, params)
         if mesh_rates:
-            _add_mesh_rates(q, qd, inputs, params, qdd, state)
+            _add_mesh_rates(params, qdd, state)
         if mesh_loss:
             loss = _add_mesh_loss(params, loss, state)
     return loss
@@ -236,7 +236,7 @@ def input_rates(projections, qd, inputs, params, qdd):
         state = _mesh_state_at(projections[0], projections[1], projections[2], projections[3],
                                projections[4], inputs, params)
         if mesh_rates:
-            _add_mesh_rates(qd, qd, inputs, params, qdd, state)
+            _add_mesh_rates(params, qdd, state)
         if mesh_loss:
             loss = _add_mesh_loss(params, loss, state)
     return loss
@@ -269,7 +269,7 @@ def _loss_needs_mesh(params):
 
 
 @njit(cache=True)
-def _add_mesh_rates(q, qd, inputs, params, qdd, state):
+def _add_mesh_rates(params, qdd, state):
     """The mesh terms of η̈ added into ``qdd``, given the mesh state of :func:`_mesh_state`."""
     m = int(params[1])
     o = _offsets(m, int(params[2]), int(params[3]))
