@@ -18,7 +18,6 @@ _EXPORTS = {
     "reduce": "reduction",
     "ReducedDrivetrain": "reduction",
     "reduced_drivetrain_rhs": "reduced_rhs",
-    "reduced_drivetrain_rates": "reduced_rhs",
     "reduced_drivetrain_outputs": "reduced_rhs",
     "reduced_drivetrain_output": "reduced_rhs",
     "reduced_drivetrain_derivative": "reduced_rhs",

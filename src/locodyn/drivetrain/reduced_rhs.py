@@ -179,24 +179,6 @@ def reduced_drivetrain_rhs(q, qd, inputs, params, qdd):
 
 
 @njit(cache=True)
-def reduced_drivetrain_rates(q, qd, inputs, params, qdd):
-    """η̈ into ``qdd`` as :func:`reduced_drivetrain_rhs` does, and the loss power [W] as
-    :func:`reduced_drivetrain_loss_power` returns it, the mesh state evaluated once for both
-    (the same values: the same operations in the same order)."""
-    _linear_rates(q, qd, inputs, params, qdd)
-    loss = _modal_loss(qd, params)
-    mesh_rates = _rates_need_mesh(params)
-    mesh_loss = _loss_needs_mesh(params)
-    if mesh_rates or mesh_loss:
-        state = _mesh_state(q, qd, inputs, params)
-        if mesh_rates:
-            _add_mesh_rates(params, qdd, state)
-        if mesh_loss:
-            loss = _add_mesh_loss(params, loss, state)
-    return loss
-
-
-@njit(cache=True)
 def modal_rates(q, qd, params, qdd):
     """−Λ η − D η̇ into ``qdd``: the part of η̈ linear in the modal states."""
     m = int(params[1])
@@ -217,8 +199,8 @@ def modal_rates(q, qd, params, qdd):
 @njit(cache=True)
 def input_rates(projections, qd, inputs, params, qdd):
     """η̈ − (−Λ η − D η̇) into ``qdd``: the input and mesh terms, from the modal sums of
-    :func:`mesh_projections`; and the loss power [W] as :func:`reduced_drivetrain_rates` gives it
-    (``qd`` for the modal damping's share)."""
+    :func:`mesh_projections`; and the loss power [W] as :func:`reduced_drivetrain_loss_power`
+    gives it, the mesh state evaluated once for both (``qd`` for the modal damping's share)."""
     m = int(params[1])
     n_in = int(params[2])
     o = _offsets(m, n_in, int(params[3]))
