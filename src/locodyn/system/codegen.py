@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from .chain_rule import hold, hub_blocks, join_hubs
+from .views import flat
 from .views import tables as kind_tables
 from .schedule import Loop, flatten
 
@@ -158,7 +159,7 @@ def source(system) -> tuple[str, dict]:
     for k in system.event_kinds:
         kernels[f"_k{k}_events"] = system.kinds[k].event_kernel
     kernels.update(_hold=hold, _hub_blocks=hub_blocks, _join_hubs=join_hubs,
-                   _tables=kind_tables)
+                   _tables=kind_tables, _flat=flat)
     stamp = [f"# {name} = {_fingerprint(kernel)}" for name, kernel in sorted(kernels.items())]
     steps = flatten(system.schedule)
     evaluated = _kinds_of(steps)
@@ -186,8 +187,8 @@ def source(system) -> tuple[str, dict]:
         "",
         "@njit(cache=True)",
         "def _hubs(F, I):",
-        f"    HV = F[I[{h['hub_floats']}]:I[{h['hub_floats']}] + I[{h['hub_floats_size']}]]",
-        f"    HI = I[I[{h['hub_ints']}]:I[{h['hub_ints']}] + I[{h['hub_ints_size']}]]",
+        f"    HV = _flat(F, I[{h['hub_floats']}], I[{h['hub_floats_size']}])",
+        f"    HI = _flat(I, I[{h['hub_ints']}], I[{h['hub_ints_size']}])",
         "    return HI, HV",
         "",
         "",
@@ -202,7 +203,7 @@ def source(system) -> tuple[str, dict]:
         "",
         "@njit(cache=True)",
         "def _evaluate(t, y, dydt, F, I, full, skip_linear, pin):",
-        f"    S = F[:I[{h['signals']}]]",
+        f"    S = _flat(F, 0, I[{h['signals']}])",
         "    HI, HV = _hubs(F, I)",
         *_unpack(evaluated),
         f"    _evaluate_in(t, y, dydt, I, full, skip_linear, pin, HI, HV, S, {tables})",
@@ -221,8 +222,8 @@ def source(system) -> tuple[str, dict]:
         "@njit(cache=True)",
         "def events(t, y, g, u):",
         "    F, I = u[0], u[1]",
-        f"    S = F[:I[{h['signals']}]]",
-        f"    dydt = F[I[{h['workspace']}]:I[{h['workspace']}] + y.shape[0]]",
+        f"    S = _flat(F, 0, I[{h['signals']}])",
+        f"    dydt = _flat(F, I[{h['workspace']}], y.shape[0])",
         "    full = False",
         "    skip_linear = False",
         *_unpack(event_kinds),
@@ -246,7 +247,7 @@ def source(system) -> tuple[str, dict]:
         f"    rates = F[I[{h['workspace']}]:I[{h['workspace']}] + n]",
         f"    o = I[{h['outputs']}]",
         f"    columns = I[{h['output_columns']}]",
-        f"    S = F[:I[{h['signals']}]]",
+        f"    S = _flat(F, 0, I[{h['signals']}])",
         "    HI, HV = _hubs(F, I)",
         *_unpack(evaluated),
         "    for i in range(times.shape[0]):",
@@ -279,7 +280,7 @@ def source(system) -> tuple[str, dict]:
         "        shifted[j] = y[j]",
         "        for i in range(n):",
         "            J[i, j] = 0.0",
-        f"    S = F[:I[{h['signals']}]]",
+        f"    S = _flat(F, 0, I[{h['signals']}])",
         *_unpack(evaluated),
         "    noting = 1 if hubs else 0",
         "    holding = 2 if hubs else 0",

@@ -1,4 +1,5 @@
-"""The kinds' table views into the two flat arrays, for the generated code (compiled).
+"""Views into the two flat arrays for the generated code: the kinds' tables, the signals and the
+hub blocks (compiled).
 
 A view made by slicing carries the array's reference count, updated atomically when it is made
 and dropped: for the ten kinds of the start-up, forty views per evaluation cost about 1 µs, as
@@ -27,6 +28,12 @@ def element_pointer(typingctx, array, index):
 
 
 @njit(cache=True)
+def flat(array, start, size):
+    """``array[start:start + size]`` without a reference (see the module's docstring)."""
+    return carray(element_pointer(array, start), (size,))
+
+
+@njit(cache=True)
 def tables(F, I, k):
     """Kind ``k``'s parameter table p, links l, state offsets x and data blob d (see the
     assembler's descriptor layout)."""
@@ -34,6 +41,6 @@ def tables(F, I, k):
     n = I[h + 1]
     p = carray(element_pointer(F, I[h]), (n, I[h + 2]))
     l = carray(element_pointer(I, I[h + 3]), (n, I[h + 4]))
-    x = carray(element_pointer(I, I[h + 5]), (n,))
-    d = carray(element_pointer(F, I[h + 6]), (I[h + 7],))
+    x = flat(I, I[h + 5], n)
+    d = flat(F, I[h + 6], I[h + 7])
     return p, l, x, d
