@@ -499,6 +499,7 @@ class System:
                         self.hub_linear += [stage.hubs_linear] * count
                 self.hub_sites[id(step)] = len(self.hub_site_pointers) - 1
                 self.hub_site_pointers.append(len(self.hub_slots))
+        self.hub_linear = np.array(self.hub_linear, dtype=bool)
 
     # --- events ---------------------------------------------------------------------------
     def _lay_out_events(self) -> None:
@@ -587,7 +588,6 @@ class System:
                                         f"a hub written after it")
                 self.hub_states[h] |= self.hub_states[k]
         # the rows of linear hubs are a constant block (filled once): no finite differences
-        self.hub_linear = np.array(self.hub_linear, dtype=bool)
         self.colours = colour_columns(np.vstack([rates, hub_rows[~self.hub_linear]]))
         self.has_linear = any(stage.linear for kind in self.kinds for stage in kind.stages)
 

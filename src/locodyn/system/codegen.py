@@ -402,22 +402,18 @@ def fill_linear_block(compiled: Compiled, system, data) -> None:
     value are linear in y, so their derivatives are exact from one difference per column at any
     state and step (y = 0, step = each state's typical scale).
     """
-    linear_hubs = np.flatnonzero(system.hub_linear) if len(system.hub_slots) else np.zeros(0, int)
+    linear_hubs = np.flatnonzero(system.hub_linear)
     if not system.has_linear and not linear_hubs.size:
         return
     n = system.state_count
     evaluate = compiled.module._evaluate
     floats, ints = (np.array(a, copy=True) for a in data)
     with_all, without = np.zeros(n), np.zeros(n)
-    hub_start = system.header["hub_floats"]
-    hubs = len(system.hub_slots)
-    computed = floats[hub_start + 3 * hubs:hub_start + 4 * hubs]
+    computed = _hub_views(system, floats, ints)[3]
 
     def part(y):
-        evaluate(0.0, y, with_all, floats, ints, False, False, 1 if hubs else 0)
+        evaluate(0.0, y, with_all, floats, ints, False, False, 1)
         noted = computed[linear_hubs].copy()
-        if not system.has_linear:
-            return None, noted
         evaluate(0.0, y, without, floats, ints, False, True, 0)
         return with_all - without, noted
 
@@ -429,8 +425,7 @@ def fill_linear_block(compiled: Compiled, system, data) -> None:
     for j in range(n):
         y[j] = scales[j]
         rates, noted = part(y)
-        if rates is not None:
-            block[:, j] = (rates - base) / scales[j]
+        block[:, j] = (rates - base) / scales[j]
         hub_block[:, j] = (noted - base_hubs) / scales[j]
         y[j] = 0.0
     if system.has_linear:
@@ -438,6 +433,13 @@ def fill_linear_block(compiled: Compiled, system, data) -> None:
         system.jacobian_floats()[n:n + n * n] = block.ravel()
     if linear_hubs.size:
         # G_y's rows of the linear hubs, within their pattern (elsewhere exact zeros anyway)
-        g_y = system.F[hub_start + 5 * hubs + n * hubs:hub_start + 5 * hubs + 2 * n * hubs]
-        g_y = g_y.reshape(hubs, n)
+        g_y = _hub_views(system, system.F, system.I)[6]
         g_y[linear_hubs] = np.where(system.hub_rows[linear_hubs, :n], hub_block, 0.0)
+
+
+def _hub_views(system, floats, ints):
+    """:func:`.chain_rule.hub_blocks` of the given flat arrays (views into them)."""
+    header = system.header
+    hub_ints = ints[header["hub_ints"]:header["hub_ints"] + header["hub_ints_size"]]
+    hub_floats = floats[header["hub_floats"]:header["hub_floats"] + header["hub_floats_size"]]
+    return hub_blocks(hub_ints, hub_floats, system.state_count)
