@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 DIRECTIONS = ("in", "out", "sum", "add")
-ROLES = ("rate", "output", "seed")
+ROLES = ("rate", "output", "seed", "event")
 
 
 def columns(names) -> tuple:
@@ -87,7 +87,9 @@ class Stage:
     """A compiled kernel and the ports it reads and writes.
 
     role: "rate" runs in every evaluation, "output" only when results are sampled, "seed" gives
-    the first guess of an algebraic loop's ports (it runs once, before the loop).
+    the first guess of an algebraic loop's ports (it runs once, before the loop), "event" where
+    the event functions are evaluated (and when results are sampled), not for the rates: a
+    signal only events read costs no right-hand side.
     iterations: > 0 marks the stage that closes an algebraic loop (e.g. normal loads that depend on
     the creep forces they cause): the loop's other stages run once after the seed, then this
     stage and the others run ``iterations`` more times, as a fixed-point iteration.

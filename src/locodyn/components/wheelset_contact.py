@@ -115,22 +115,44 @@ def _hertz(flat):
 
 
 @njit(cache=True)
+def _tables(i, p, l, d):
+    """The instance's Hertz table, contact table and scratch arrays (views of its data blob)."""
+    blob = d[l[i, L.data]:]
+    nh, nt = int(p[i, P.hertz_size]), int(p[i, P.table_size])
+    scratch = blob[nh + nt:nh + nt + 2 * SLOTS * N_QUANTITIES + 2]
+    contacts = scratch[:2 * SLOTS * N_QUANTITIES].reshape((2, SLOTS, N_QUANTITIES))
+    return _hertz(blob[:nh]), unpack_table(blob[nh:nh + nt]), contacts, scratch[2 * SLOTS * N_QUANTITIES:]
+
+
+@njit(cache=True)
+def _pose(i, side, s, p, l, table, contacts, rest):
+    """A wheel against its rail: (lateral displacement over the rail [m], height over the
+    table's rest position [m], roll over it [rad]); the table's points at it into contacts."""
+    m, t = l[i, L.motion], l[i, L.track]
+    lateral = s[m + M.y] - s[t + RAIL_OFFSET + 4 * side]
+    interpolate_contacts(table, lateral, 0.0, contacts, rest, side)
+    return lateral, s[m + M.z] - p[i, P.wheel_radius] - rest[1], s[m + M.roll] - rest[0]
+
+
+@njit(cache=True)
+def _gap(c, lateral, rail_height, dz, droll):
+    """Vertical gap [m] of a contact point (> 0 lifted)."""
+    return c[Q.separation] - rail_height + dz + droll * (c[Q.lateral_position] - lateral)
+
+
+@njit(cache=True)
 def _wheel(i, side, y, dydt, s, p, l, x, d, hertz, table, contacts, rest, r):
-    """One wheel's contact points; returns (margin to the table edge, margin to the lift limit)."""
+    """One wheel's contact points: forces into the body's sums, the creep states' rates."""
     m, t = l[i, L.motion], l[i, L.track]
     sign = 1.0 if side == 0 else -1.0
     rail = t + RAIL_OFFSET + 4 * side
     rail_lateral, rail_heading = s[rail], s[rail + 1]
     rail_height, rail_slope = s[rail + 2], s[rail + 3]
-    lateral = s[m + M.y] - rail_lateral
     yaw = s[m + M.yaw] - rail_heading
     speed = s[m + M.frame_speed]
-    interpolate_contacts(table, lateral, 0.0, contacts, rest)
-    roll0, z0 = rest[0], rest[1]
+    lateral, dz, droll = _pose(i, side, s, p, l, table, contacts, rest)
     radius0 = p[i, P.wheel_radius]
     height = s[m + M.z]
-    dz = height - radius0 - z0
-    droll = s[m + M.roll] - roll0
     vx, vy, vz = s[m + M.velocity_x], s[m + M.velocity_y], s[m + M.velocity_z]
     wheel_spin = s[l[i, L.wheel_angular_speed] + side]
     ax_, ay_, az_ = r[1], r[4], r[7]  # the axle's direction
@@ -141,7 +163,6 @@ def _wheel(i, side, y, dydt, s, p, l, x, d, hertz, table, contacts, rest, r):
     fsum_x = fsum_y = fsum_z = 0.0
     msum_x = msum_y = msum_z = 0.0
     axle_torque = 0.0
-    lowest_gap = math.inf
     for k in range(SLOTS):
         point = side * SLOTS + k
         c = contacts[side, k]
@@ -162,8 +183,7 @@ def _wheel(i, side, y, dydt, s, p, l, x, d, hertz, table, contacts, rest, r):
         angle = c[Q.contact_angle]
         radius = c[Q.rolling_radius]
         lever = c[Q.lateral_position] - lateral
-        gap = c[Q.separation] - rail_height + dz + droll * lever  # vertical, > 0 lifted
-        lowest_gap = min(lowest_gap, gap)
+        gap = _gap(c, lateral, rail_height, dz, droll)
         cos_angle = math.cos(angle)
         approach = -gap * cos_angle
         approach_rate = (speed * rail_slope - vz - s[m + M.roll_rate] * lever) * cos_angle
@@ -247,33 +267,42 @@ def _wheel(i, side, y, dydt, s, p, l, x, d, hertz, table, contacts, rest, r):
     s[l[i, L.wheel_vertical_force] + side] = fsum_z
     s[l[i, L.derailment_quotient] + side] = (-sign * fsum_y / fsum_z if fsum_z > 0.0
                                              else -sign * fsum_y * math.inf if fsum_y != 0.0 else 0.0)
-    # the left wheel's flange climbs its rail as the wheelset moves left (y > 0), the right's as it moves right
-    edge = p[i, P.table_end] - lateral if side == 0 else lateral - p[i, P.table_start]
-    return edge, p[i, P.lift_limit] - lowest_gap
 
 
 @njit(cache=True)
 def forces(t, y, dydt, s, p, l, x, d):
     """Contact forces of both wheels of every wheelset on its body and drive."""
     for i in range(p.shape[0]):
-        blob = d[l[i, L.data]:]
-        nh, nt = int(p[i, P.hertz_size]), int(p[i, P.table_size])
-        hertz = _hertz(blob[:nh])
-        table = unpack_table(blob[nh:nh + nt])
-        scratch = blob[nh + nt:nh + nt + 2 * SLOTS * N_QUANTITIES + 2]
-        contacts = scratch[:2 * SLOTS * N_QUANTITIES].reshape((2, SLOTS, N_QUANTITIES))
-        rest = scratch[2 * SLOTS * N_QUANTITIES:]
+        hertz, table, contacts, rest = _tables(i, p, l, d)
         m, tr = l[i, L.motion], l[i, L.track]
         r = rotation(s[m + M.roll], 0.0, s[m + M.yaw])
         for side in range(2):
-            edge, lift = _wheel(i, side, y, dydt, s, p, l, x, d, hertz, table, contacts, rest, r)
-            s[l[i, L.margins] + side] = edge
-            s[l[i, L.margins] + 2 + side] = lift
+            _wheel(i, side, y, dydt, s, p, l, x, d, hertz, table, contacts, rest, r)
         s[l[i, L.track_shift_force]] = s[l[i, L.wheel_lateral_force]] + s[l[i, L.wheel_lateral_force] + 1]
         s[l[i, L.lateral_displacement]] = s[m + M.y]
         s[l[i, L.yaw]] = s[m + M.yaw]
         s[l[i, L.curvature]] = s[tr]
         s[l[i, L.cant]] = s[tr + 2]
+
+
+@njit(cache=True)
+def derailment_margins(t, y, dydt, s, p, l, x, d):
+    """Each wheel's distance from its table's edge and from the lift limit [m] (the events'
+    signals: evaluated for the event function only, from the table lookup alone)."""
+    for i in range(p.shape[0]):
+        _, table, contacts, rest = _tables(i, p, l, d)
+        for side in range(2):
+            lateral, dz, droll = _pose(i, side, s, p, l, table, contacts, rest)
+            rail_height = s[l[i, L.track] + RAIL_OFFSET + 4 * side + 2]
+            lowest = math.inf
+            for k in range(SLOTS):
+                if contacts[side, k, 0] == contacts[side, k, 0]:
+                    lowest = min(lowest, _gap(contacts[side, k], lateral, rail_height, dz, droll))
+            # the left wheel's flange climbs its rail as the wheelset moves left (y > 0), the
+            # right's as it moves right
+            edge = p[i, P.table_end] - lateral if side == 0 else lateral - p[i, P.table_start]
+            s[l[i, L.margins] + side] = edge
+            s[l[i, L.margins] + 2 + side] = p[i, P.lift_limit] - lowest
 
 
 @njit(cache=True)
@@ -307,7 +336,10 @@ KIND = Kind(
     ports=PORTS,
     uses_data=True,
     stages=(Stage("forces", forces, reads=("motion", "track", "wheel_angular_speed"),
-                  writes=tuple(p.name for p in PORTS if p.direction in ("out", "add"))),),
+                  writes=tuple(p.name for p in PORTS if p.direction in ("out", "add")
+                               and p.name != "margins")),
+            Stage("derailment_margins", derailment_margins, reads=("motion", "track"),
+                  writes=("margins",), role="event")),
     events=EVENTS,
     event_kernel=margins,
     event_reads=("margins",),

@@ -107,8 +107,9 @@ def _joined(p0, m0, p1, m1, y0, h, kink, y):
 
 
 @njit(cache=True)
-def _layer(arrays, j, y, i, t, out):
-    """Interpolate yaw layer j at y (interval i, fraction t) into out[side, slot, quantity]."""
+def _layer(arrays, j, y, i, t, out, first, last):
+    """Interpolate yaw layer j at y (interval i, fraction t) into out[side, slot, quantity] for
+    the sides first … last − 1."""
     grid = arrays.grid
     values = arrays.values
     slopes = arrays.slopes
@@ -117,7 +118,7 @@ def _layer(arrays, j, y, i, t, out):
     n_slots = values.shape[3]
     n_q = values.shape[4]
     kink = arrays.kinks[j, i]
-    for s in range(2):
+    for s in range(first, last):
         for k in range(n_slots):
             left = not np.isnan(values[j, i, s, k, 0])
             right = not np.isnan(values[j, i + 1, s, k, 0])
@@ -186,12 +187,13 @@ def _locate(first, step, count, x):
 
 
 @njit(cache=True)
-def interpolate_contacts(arrays, lateral_displacement, yaw_angle, contacts, wheelset):
+def interpolate_contacts(arrays, lateral_displacement, yaw_angle, contacts, wheelset, side=-1):
     """Contact quantities of both wheels at lateral displacement [m] and yaw [rad].
 
     ``contacts[side, slot, quantity]`` receives the per-contact quantities (NaN for an empty
     slot), ``wheelset`` = (roll angle [rad], vertical displacement [m]).  Returns 0, or 1 when
-    the point lies outside the table (values then clamped to its edge)."""
+    the point lies outside the table (values then clamped to its edge). ``side`` 0 or 1: that
+    wheel's rows only (the other's are left as they were)."""
     grid = arrays.grid
     n_y = int(grid[2])
     n_psi = int(grid[5])
@@ -201,12 +203,13 @@ def interpolate_contacts(arrays, lateral_displacement, yaw_angle, contacts, whee
         y = grid[0]
     y = min(y, grid[0] + (n_y - 1) * grid[1])
     j, w, out_psi = _locate(grid[3], grid[4], n_psi, yaw_angle)
-    _layer(arrays, j, y, i, t, contacts)
+    first, last = (0, 2) if side < 0 else (side, side + 1)
+    _layer(arrays, j, y, i, t, contacts, first, last)
     _wheelset_layer(arrays, j, y, i, t, wheelset)
     if n_psi > 1 and w > 0.0:
         other = np.empty_like(contacts)
-        _layer(arrays, j + 1, y, i, t, other)
-        for s in range(contacts.shape[0]):
+        _layer(arrays, j + 1, y, i, t, other, first, last)
+        for s in range(first, last):
             for k in range(contacts.shape[1]):
                 a_ok = not np.isnan(contacts[s, k, 0])
                 b_ok = not np.isnan(other[s, k, 0])

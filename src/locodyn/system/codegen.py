@@ -60,7 +60,7 @@ def _calls(steps, indent, linear_guard=True, sites=None):
         name = _kernel_name(step.kind, step.stage)
         k = step.kind
         call = f"{name}(t, y, dydt, S, p{k}, l{k}, x{k}, d{k})"
-        if step.stage.role == "output":
+        if step.stage.role in ("output", "event"):
             lines.append(f"{indent}if full:")
             lines.append(f"{indent}    {call}")
         elif step.stage.linear and linear_guard:
@@ -224,7 +224,7 @@ def source(system) -> tuple[str, dict]:
         "    F, I = u[0], u[1]",
         f"    S = _flat(F, 0, I[{h['signals']}])",
         f"    dydt = _flat(F, I[{h['workspace']}], y.shape[0])",
-        "    full = False",
+        "    full = True  # runs the event stages; the output stages are not among the chosen",
         "    skip_linear = False",
         *_unpack(event_kinds),
     ]

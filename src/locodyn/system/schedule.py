@@ -151,8 +151,8 @@ def _loop(members, nodes, edges, seeds, writers, sum_slots, signal_names):
         raise ScheduleError(f"stages {names} form an algebraic loop; exactly one of them must "
                             f"declare iterations > 0 to close it (found {len(closing)})")
     closer = closing[0]
-    if nodes[closer][1].role == "output" or any(nodes[v][1].role == "output" for v in members):
-        raise ScheduleError(f"output stages cannot be part of the algebraic loop {names}")
+    if any(nodes[v][1].role in ("output", "event") for v in [closer, *members]):
+        raise ScheduleError(f"output and event stages cannot be part of the algebraic loop {names}")
     body_nodes = [v for v in members if v != closer]
     inner = {v: {w for w in edges[v] if w != closer} for v in body_nodes}
     body = _topological(body_nodes, inner)

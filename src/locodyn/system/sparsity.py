@@ -114,7 +114,7 @@ def _pattern(system, skip_linear, hubs=False):
             if isinstance(entry, Loop):
                 for step in entry.body + [entry.closing]:
                     changed |= run(step)
-            elif entry.stage.role != "output":
+            elif entry.stage.role not in ("output", "event"):
                 changed |= run(entry)
         if not changed:
             break

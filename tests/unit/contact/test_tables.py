@@ -143,6 +143,28 @@ def test_kernel_is_callable_from_compiled_code(table):
                                table.rolling_radius_difference(y), rtol=0, atol=1e-15)
 
 
+@njit
+def _one_side_then_both(arrays, y, side):
+    one = np.full((2, arrays.values.shape[3], N_QUANTITIES), -1.0)
+    both = np.empty_like(one)
+    wheelset_one, wheelset_both = np.empty(2), np.empty(2)
+    interpolate_contacts(arrays, y, 0.0, one, wheelset_one, side)
+    interpolate_contacts(arrays, y, 0.0, both, wheelset_both)
+    return one, both, wheelset_one, wheelset_both
+
+
+def test_one_side_is_the_same_as_that_side_of_both(table):
+    """Asked for one wheel, the kernel fills that wheel's rows exactly as it does for both (the
+    same arithmetic), leaves the other's untouched, and gives the same wheelset roll and height;
+    across the tread, the flange and a contact jump."""
+    for y in (-8.7e-3, -1e-3, 0.0, 2.3e-3, 6.1e-3, 8.9e-3):
+        for side in (0, 1):
+            one, both, ws_one, ws_both = _one_side_then_both(table.arrays(), y, side)
+            np.testing.assert_array_equal(one[side], both[side])
+            assert np.all(one[1 - side] == -1.0)
+            np.testing.assert_array_equal(ws_one, ws_both)
+
+
 def test_out_of_range_is_flagged_and_clamped(table):
     """Outside the tabulated range the kernel reports status 1 and returns the edge values."""
     c, _, status = table.evaluate(np.array([0.0, 0.0105]))

@@ -5,7 +5,7 @@ writers and sums split across a loop are refused with a message naming them."""
 import pytest
 from numba import njit
 
-from locodyn.components.base import Kind, Parameter, Port, Stage
+from locodyn.components.base import Event, Kind, Output, Parameter, Port, Stage, kind_columns
 from locodyn.system.assembler import SystemBuilder
 from locodyn.system.schedule import Loop, ScheduleError
 
@@ -143,3 +143,59 @@ def test_sums_are_zeroed_and_accumulate_every_writer():
     for _ in range(3):
         compiled.rhs(0.0, y, rates, data)
         assert rates[1] == pytest.approx(-(100.0 + 300.0) * 0.01 / 2.0, rel=1e-15)
+
+
+
+GAUGE_PARAMETERS = (Parameter("limit", "m", "limit"),)
+GAUGE_PORTS = (Port("position", "m", "in", "position watched"),
+               Port("margin", "m", "out", "distance of the position from the limit"))
+GP, GL, _ = kind_columns(GAUGE_PARAMETERS, GAUGE_PORTS)
+
+
+@njit(cache=True)
+def gauge_margin(t, y, dydt, s, p, l, x, d):
+    for i in range(p.shape[0]):
+        s[l[i, GL.margin]] = p[i, GP.limit] - s[l[i, GL.position]]
+
+
+@njit(cache=True)
+def gauge_event(t, y, g, s, p, l, x, d):
+    for i in range(p.shape[0]):
+        g[i] = s[l[i, GL.margin]]
+
+
+def test_an_event_stage_runs_for_the_events_and_the_samples_not_for_the_rates():
+    """A signal only the events read (a derailment margin) is computed where the events are
+    evaluated and when results are sampled; the right-hand side and the Jacobian skip it."""
+    import numpy as np
+
+    from locodyn.system.codegen import compile_system, userdata
+
+    gauge = Kind(name="toy_gauge", description="a limit on a position", parameters=GAUGE_PARAMETERS,
+                 ports=GAUGE_PORTS,
+                 stages=(Stage("margin", gauge_margin, reads=("position",), writes=("margin",),
+                               role="event"),),
+                 events=(Event("limit_reached", -1, "position reaches the limit"),),
+                 event_kernel=gauge_event, event_reads=("margin",),
+                 outputs=(Output("margin", "margin", "m", "distance from the limit"),))
+    builder = SystemBuilder()
+    m = builder.add(POINT_MASS, "m", {"mass": 2.0})
+    ground = builder.add(POINT_MASS, "ground", {"mass": 1e30})
+    connect_pair(builder, builder.add(LINEAR_SPRING, "k", {"stiffness": 100.0, "damping": 0.0}), m, ground)
+    watch = builder.add(gauge, "watch", {"limit": 0.25})
+    builder.connect(watch, "position", (m, "position"))
+    system = builder.build()
+    compiled = compile_system(system)
+    data = userdata(system)
+    slot, _ = system.port_slots[(id(watch), "margin")]
+    y = np.array([0.1, 0.0, 0.0, 0.0])
+    data[0][slot] = -7.0  # a value no stage writes
+    compiled.rhs(0.0, y, np.zeros(4), data)
+    compiled.jacobian(0.0, y, np.zeros(4), np.zeros((4, 4)), data)
+    assert data[0][slot] == -7.0
+    g = np.zeros(1)
+    compiled.events(0.0, y, g, data)
+    assert g[0] == pytest.approx(0.25 - 0.1, rel=1e-15)
+    data[0][slot] = -7.0
+    compiled.sample(np.zeros(1), y[None, :], data, np.zeros((1, system.output_indices.size)), 0)
+    assert data[0][slot] == pytest.approx(0.25 - 0.1, rel=1e-15)
