@@ -19,10 +19,12 @@ def reference(
     """The model reference: component kinds, physics equations, schemas, sources and result variables."""
     from ..reference import COMMAND, generate
 
+    if out.is_dir():
+        fail(f"--out {out}: is a folder; give the reference file")
+    if not check:
+        check_target(out)
     text = generate()
     if check:
-        if out.is_dir():
-            fail(f"--out {out}: is a folder; give the reference file")
         current = out.read_text(encoding="utf-8") if out.is_file() else None
         if current != text:
             state = "does not exist" if current is None else "differs from what the code declares"
@@ -30,7 +32,6 @@ def reference(
             raise typer.Exit(1)
         typer.echo(f"{out} is up to date")
         return
-    check_target(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(text, encoding="utf-8")
     typer.echo(f"reference: {out}")

@@ -143,6 +143,7 @@ class PhysicsIndex:
         self.entries: dict[str, Entry] = {}
         self.modules: dict[str, set] = {}  # module name → kinds that name or use it
         self._expanded: set = set()  # (entry, kind) whose references were followed
+        self._lines: dict[str, int] = {}  # entry → first line in its source (read once: slow)
 
     def _physics_module(self, module: types.ModuleType) -> bool:
         return module.__name__.startswith(PACKAGE + ".") and not module.__name__.startswith(NOT_PHYSICS)
@@ -204,10 +205,12 @@ class PhysicsIndex:
         """The module's public entries in the order of its source (private helpers are followed
         for what they call, not listed)."""
         def line(entry):
-            try:
-                return inspect.getsourcelines(unwrap(entry.obj))[1]
-            except (OSError, TypeError):
-                return 0
+            if entry.name not in self._lines:
+                try:
+                    self._lines[entry.name] = inspect.getsourcelines(unwrap(entry.obj))[1]
+                except (OSError, TypeError):
+                    self._lines[entry.name] = 0
+            return self._lines[entry.name]
         listed = [e for e in self.entries.values() if e.module == module and listed_entry(e.obj)]
         return sorted(listed, key=lambda e: (line(e), e.name))
 
