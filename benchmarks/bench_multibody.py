@@ -88,7 +88,8 @@ def bench_case(label: str, name: str, changes: dict, seconds: float, repeat: int
           f"{jac:.0f} µs, events {event:.1f} µs")
     print(f"  time: RHS {rhs_calls * rhs * 1e-6:.2f} s, Jacobian {jac_calls * jac * 1e-6:.2f} s, events "
           f"about {rhs_calls * event * 1e-6:.2f} s (one per step or so), the rest in the integrator "
-          f"(dense LU of the iteration matrix, step control)")
+          f"({'sparse' if simulation.sparsity() is not None else 'dense'} LU of the iteration matrix, "
+          f"step control)")
 
 
 FIRST_RUN = """

@@ -404,6 +404,11 @@ class Solver(_Section):
     max_order: Annotated[int, Field(ge=1, le=5)] | None = None
     """Highest BDF order; default 5 with rigid gears and 2 with flexible drive trains, whose
     lightly damped modes lie near the imaginary axis where only BDF orders 1-2 are stable."""
+    linear_solver: Literal["auto", "dense", "sparse"] = "auto"
+    """The Newton iterations' linear solver: "dense" LU, or "sparse" LU (SuperLU_MT) over the
+    Jacobian's declared pattern; "auto" takes sparse from 300 states on (the 3-D locomotive with
+    flexible drives, 345 states: 1.24 times faster) and dense below (0.83-0.88 times as fast
+    with sparse at 151-205 states)."""
 
 
 class DrivetrainOptions(_Section):

@@ -276,10 +276,24 @@ class Simulation:
     def atol(self) -> np.ndarray:
         return self.system.scales() * ABSOLUTE_TOLERANCE_FACTOR * self.scenario.solver.rtol
 
+    def sparsity(self) -> np.ndarray | None:
+        """The Jacobian's pattern when the sparse linear solver is used, else None."""
+        return _sparsity(self.scenario, self.system)
+
     def max_order(self) -> int:
         if self.scenario.solver.max_order is not None:
             return self.scenario.solver.max_order
         return 2 if self.scenario.drivetrain == "flexible" else 5
+
+
+SPARSE_FROM_STATES = 300  # solver.linear_solver = "auto": the sparse LU from this state count on
+
+
+def _sparsity(scenario: Scenario, system: System) -> np.ndarray | None:
+    chosen = scenario.solver.linear_solver
+    if chosen == "auto":
+        chosen = "sparse" if system.state_count >= SPARSE_FROM_STATES else "dense"
+    return system.pattern if chosen == "sparse" else None
 
 
 def assemble(scenario: Scenario, extend=None) -> System:
@@ -307,7 +321,7 @@ def build(scenario="eu07-startup", overrides: dict | None = None, extend=None) -
     fill_linear_block(compiled, system, data)
     system.keep_initial()
     warm_up(compiled.rhs, compiled.events, system.event_directions, compiled.jacobian, compiled.sample,
-            data, system.state_count, system.output_indices.size)
+            data, system.state_count, system.output_indices.size, _sparsity(parsed, system))
     compile_time = time.perf_counter() - started
     initial = initial_state(parsed, system, compiled, data)
     system.reset()
@@ -435,7 +449,7 @@ def _integrate(simulation: Simulation, progress=None, sink=None):
         y, HybridDispatch(system), scenario.duration, scenario.output_interval, system.output_indices.size,
         scenario.solver.rtol, simulation.atol(), max_step=scenario.solver.max_step,
         max_order=simulation.max_order(), jacobian=compiled.jacobian, progress=progress,
-        describe_state=system.describe_state, sink=sink,
+        describe_state=system.describe_state, sink=sink, sparsity=simulation.sparsity(),
     )
 
 

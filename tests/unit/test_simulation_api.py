@@ -85,3 +85,38 @@ def test_the_results_record_whether_the_mesh_stiffness_varied(from_dict):
                         "drivetrain_options": {"mesh_stiffness_variation": True}}
     ds = locodyn.run(flexible)
     assert ds.attrs["mesh_stiffness_variation"] == 1 and ds.attrs["drivetrain"] == "flexible"
+
+
+def test_the_sparse_linear_solver_solves_the_same_equations():
+    """solver.linear_solver = "sparse" hands CVODE the Jacobian's entries on its declared pattern
+    (every numeric nonzero lies on it: tests/unit/system/test_jacobian.py); the run then
+    follows the dense solver's: both LU solve the same Newton systems and differ by rounding
+    only. 8 s of the start-up, through its first notches: the same events (as recorded, to
+    1 ms), the speed and currents within 1e-6 of their largest values (measured 8e-10 and
+    7e-9; the margin allows for other processors' rounding, which the step control amplifies)."""
+    from locodyn.solver.segments import SparseJacobian
+
+    scenario, _ = locodyn.load_scenario("eu07-startup")
+    dense = locodyn.build(scenario.model_copy(update={"duration": 8.0}))
+    sparse = locodyn.build(scenario.model_copy(update={
+        "duration": 8.0, "solver": scenario.solver.model_copy(update={"linear_solver": "sparse"})}))
+    assert dense.sparsity() is None and sparse.sparsity() is not None  # 30 states: dense by default
+
+    n = sparse.system.state_count
+    y = sparse.initial + 1e-3 * sparse.system.scales()
+    wrapped = SparseJacobian(sparse.compiled.jacobian, sparse.sparsity())
+    values = np.zeros(wrapped.matrix.nnz)
+    wrapped(0.0, y, np.zeros(n), values, sparse.userdata)
+    full = np.zeros((n, n))
+    sparse.compiled.jacobian(0.0, y, np.zeros(n), full, sparse.userdata)
+    gathered = wrapped.matrix.copy()
+    gathered.data = values
+    np.testing.assert_array_equal(gathered.toarray(), full)
+
+    a, b = locodyn.run(dense), locodyn.run(sparse)
+    assert a.attrs["complete"] == b.attrs["complete"] == 1
+
+    assert a.attrs["events"] == b.attrs["events"] and len(a.attrs["events"].splitlines()) >= 8
+    for name in ("speed", "armature_current", "line_current"):
+        scale = float(np.max(np.abs(a[name].values)))
+        assert np.max(np.abs(a[name].values - b[name].values)) < 1e-6 * scale, name

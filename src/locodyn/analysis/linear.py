@@ -206,7 +206,7 @@ class Linearisation:
                            sim.compiled.sample, sim.userdata, y, HybridDispatch(system), duration,
                            duration, system.output_indices.size, SETTLE_RTOL,
                            sim.atol() * (SETTLE_RTOL / sim.scenario.solver.rtol),
-                           jacobian=sim.compiled.jacobian)
+                           jacobian=sim.compiled.jacobian, sparsity=sim.sparsity())
         system.reset()
         if not result.complete:
             raise EquilibriumError(f"no steady state found: the motion did not settle ({result.message})")

@@ -24,7 +24,11 @@ import math
 import time as _time
 from dataclasses import dataclass, field
 
+import warnings
+
 import numpy as np
+from numba import njit
+from scipy import sparse
 from sksundae.cvode import CVODE
 
 from ..components.base import StopRun
@@ -105,8 +109,12 @@ def integrate(
     describe_state=None,
     sink=None,
     chunk_rows=None,
+    sparsity=None,
 ):
     """Integrate from t = 0 to duration [s]; a solver failure ends the run early (``complete``).
+
+    sparsity: the Jacobian's boolean pattern, to solve the Newton iterations with the sparse
+    direct solver (``jacobian`` still fills a dense matrix); None: dense LU.
 
     sink: an object with ``write(times, samples)`` receiving the samples in chunks of
     ``chunk_rows`` rows (default ``CHUNK_ROWS``, read at the call) as the run goes; without one,
@@ -120,9 +128,9 @@ def integrate(
     if event_directions:
         events.terminal = [True] * len(event_directions)
         events.direction = list(event_directions)
-    solver = CVODE(
-        rhs, userdata=userdata, rtol=rtol, atol=atol, max_step=max_step, max_order=max_order,
-        jacfn=jacobian, max_num_steps=500000,
+    solver = _solver(
+        rhs, userdata, jacobian, sparsity, rtol=rtol, atol=atol, max_step=max_step,
+        max_order=max_order, max_num_steps=500000,
         eventsfn=events if event_directions else None, num_events=len(event_directions),
     )
     y = np.array(y0, dtype=float)
@@ -197,7 +205,44 @@ def integrate(
     )
 
 
-def warm_up(rhs, events, event_directions, jacobian, sample, userdata, size, output_columns):
+@njit(cache=True)
+def _gather(dense, rows, columns, values):
+    for k in range(values.shape[0]):
+        values[k] = dense[rows[k], columns[k]]
+
+
+class SparseJacobian:
+    """The compiled dense Jacobian handed to CVODE's sparse direct solver: its entries on the
+    pattern (and the diagonal) as the compressed-column values the solver takes. Called once per
+    Jacobian evaluation, not per step."""
+
+    def __init__(self, jacobian, pattern: np.ndarray):
+        n = pattern.shape[0]
+        self.matrix = sparse.csc_matrix((np.asarray(pattern, bool) | np.eye(n, dtype=bool)).astype(float))
+        self.matrix.sort_indices()
+        self.rows = self.matrix.indices.astype(np.int64)
+        self.columns = np.repeat(np.arange(n, dtype=np.int64), np.diff(self.matrix.indptr))
+        self.dense = np.zeros((n, n))
+        self.jacobian = jacobian
+
+    def __call__(self, t, y, yp, values, userdata):
+        self.jacobian(t, y, yp, self.dense, userdata)
+        _gather(self.dense, self.rows, self.columns, values)
+
+
+def _solver(rhs, userdata, jacobian, sparsity, **options):
+    """CVODE with the dense solver, or with the sparse one over ``sparsity`` (a boolean pattern)."""
+    if sparsity is None:
+        return CVODE(rhs, userdata=userdata, jacfn=jacobian, **options)
+    wrapped = SparseJacobian(jacobian, sparsity)
+    with warnings.catch_warnings():  # the solver notes that jacfn replaces its own sparse differences
+        warnings.simplefilter("ignore", UserWarning)
+        return CVODE(rhs, userdata=userdata, jacfn=wrapped, linsolver="sparse", sparsity=wrapped.matrix,
+                     **options)
+
+
+def warm_up(rhs, events, event_directions, jacobian, sample, userdata, size, output_columns,
+            sparsity=None):
     """Call every compiled function once the way the integrator will (its own array types), on
     copies of the userdata, so compiling (or loading from the cache) is done before a run is timed.
     """
@@ -205,8 +250,8 @@ def warm_up(rhs, events, event_directions, jacobian, sample, userdata, size, out
     if event_directions:
         events.terminal = [True] * len(event_directions)
         events.direction = list(event_directions)
-    solver = CVODE(rhs, userdata=copies, jacfn=jacobian, max_num_steps=20,
-                   eventsfn=events if event_directions else None, num_events=len(event_directions))
+    solver = _solver(rhs, copies, jacobian, sparsity, max_num_steps=20,
+                     eventsfn=events if event_directions else None, num_events=len(event_directions))
     y0 = np.zeros(size)
     result = solver.solve(np.array([0.0, 1e-9, 2e-9]), y0)
     states = np.asarray(result.y) if np.size(result.y) else y0[None, :]
