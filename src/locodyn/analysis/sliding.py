@@ -20,23 +20,32 @@ import numpy as np
 
 from .errors import EvaluationError
 
-__all__ = ["check_distance", "evaluation_points", "running_integral", "sliding_mean"]
+__all__ = ["DISTANCE_JITTER", "check_distance", "evaluation_points", "running_integral", "sliding_mean"]
+
+# [m] a vehicle at standstill on its suspension and coupler rocks back and forth by a fraction
+# of a millimetre (0.25 mm in the 3-D start-up before the first notch); below this, far under
+# the 0.5 m evaluation step, such a roll-back is not a run in the other direction
+DISTANCE_JITTER = 0.01
 
 
 def check_distance(distance):
-    """``distance`` [m] as a float array, or an error unless finite and non-decreasing."""
+    """``distance`` [m] as a float array, or an error unless finite and non-decreasing.
+
+    A roll-back by at most :data:`DISTANCE_JITTER` from the furthest distance reached is
+    taken as standing at that distance (the running maximum is returned)."""
     s = np.asarray(distance, dtype=float)
     if s.ndim != 1 or s.size < 2:
         raise EvaluationError(f"distance: needs at least two samples, got {s.size}")
     if not np.all(np.isfinite(s)):
         raise EvaluationError("distance: has values that are not finite")
-    back = np.diff(s) < 0
+    furthest = np.maximum.accumulate(s)
+    back = furthest - s > DISTANCE_JITTER
     if np.any(back):
         index = int(np.argmax(back))
         raise EvaluationError(
-            f"distance: must not decrease, but falls from {s[index]:.6g} m to {s[index + 1]:.6g} m "
-            f"at sample {index + 1}; evaluate a run in one direction")
-    return s
+            f"distance: must not decrease, but falls from {furthest[index]:.6g} m to {s[index]:.6g} m "
+            f"at sample {index}; evaluate a run in one direction")
+    return furthest
 
 
 def evaluation_points(distance, window, step):

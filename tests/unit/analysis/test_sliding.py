@@ -7,7 +7,7 @@ import pytest
 
 from locodyn.analysis.errors import EvaluationError
 from locodyn.analysis.safety import sliding_mean_percentiles, sliding_rms
-from locodyn.analysis.sliding import evaluation_points, running_integral, sliding_mean
+from locodyn.analysis.sliding import DISTANCE_JITTER, check_distance, evaluation_points, running_integral, sliding_mean
 
 # A run of 20 m sampled every 10 mm; a force steps from 0 to 1 between 9.99 m and 10.00 m.
 DISTANCE = np.arange(2001) * 0.01
@@ -74,8 +74,21 @@ def test_sliding_rms_of_a_sine_over_whole_periods():
 
 def test_decreasing_distance_is_refused():
     s = np.array([0.0, 1.0, 2.0, 1.5, 3.0])
-    with pytest.raises(EvaluationError, match="must not decrease.*2 m to 1.5 m"):
+    with pytest.raises(EvaluationError, match="must not decrease.*2 m to 1.5 m at sample 3"):
         sliding_mean(s, np.ones(5), 2.0, [1.0])
+
+
+def test_a_standstill_roll_back_below_the_jitter_is_standing_still():
+    """A vehicle rocking back by a fraction of a millimetre at standstill (the 3-D start-up:
+    0.25 mm) is taken as standing at the furthest distance reached: the means are those of the
+    same samples with that distance, and a roll-back just past the limit is still refused."""
+    s = np.array([0.0, 0.0, -2e-4, 1e-4, 1.0, 2.0, 3.0, 4.0])
+    x = np.arange(8.0)
+    np.testing.assert_array_equal(check_distance(s), [0.0, 0.0, 0.0, 1e-4, 1.0, 2.0, 3.0, 4.0])
+    np.testing.assert_array_equal(sliding_mean(s, x, 2.0, [2.0]),
+                                  sliding_mean(np.maximum.accumulate(s), x, 2.0, [2.0]))
+    with pytest.raises(EvaluationError, match="must not decrease"):
+        check_distance(np.array([0.0, 1.0, 1.0 - 1.001 * DISTANCE_JITTER, 2.0]))
 
 
 def test_run_shorter_than_a_window_is_refused():
