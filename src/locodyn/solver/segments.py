@@ -22,9 +22,8 @@ from __future__ import annotations
 
 import math
 import time as _time
-from dataclasses import dataclass, field
-
 import warnings
+from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit
