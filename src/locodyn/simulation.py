@@ -341,22 +341,38 @@ def track_run(scenario: Scenario) -> TrackRun:
 
 
 def initial_state(scenario: Scenario, system: System, compiled: Compiled, data) -> np.ndarray:
-    """The state at t = 0: for the longitudinal model zero, or rolling at the initial speed; for the multibody model the vehicle in
-    its steady state at the start speed (bodies settled on their springs, wheels rolling)."""
+    """The state at t = 0: for the longitudinal model zero, or rolling at the initial speed; for the
+    multibody model the vehicle in its steady state at the start speed (bodies settled on their
+    springs, wheels rolling). Rolling, it has no steady state on irregular rails (they move under
+    it): the ideal track's is placed onto them (:func:`~locodyn.vehicle.multibody.follow_rails`).
+    Standing still, it settles on the real rails, searched from that placement; where that search
+    fails (free wheelsets: standing, their rolling contacts give no tangential equations), the
+    placement is kept as at speed."""
     if scenario.model != "multibody":
         y = np.zeros(system.state_count)
         rolling_start(system, scenario.start.speed, y)
         return y
-    y0, unknowns, equations, scales, rate_scales = steady_state_problem(system, track_run(scenario))
+    run = track_run(scenario)
+    y0, unknowns, equations, scales, rate_scales = steady_state_problem(system, run)
     rails = rail_irregularities(system)
     measured = rails.copy()
-    rails[:] = 0.0  # the steady state on the ideal track, then placed onto the real rails
     hold = speed_holds(system)
     held = hold.copy()
     hold[:] = 1.0  # rolling steadily at the start speed, whatever then drives or brakes it
+
+    def settle(guess):
+        return steady_state(compiled.rhs, data, guess, unknowns, equations, scales, rate_scales,
+                            describe=system.describe_state)
     try:
-        y = steady_state(compiled.rhs, data, y0, unknowns, equations, scales, rate_scales,
-                         describe=system.describe_state)
+        if run.initial_speed == 0.0 and measured.any():
+            guess = y0.copy()
+            follow_rails(system, guess)
+            try:
+                return settle(guess)
+            except EquilibriumError:
+                pass
+        rails[:] = 0.0
+        y = settle(y0)
     except EquilibriumError as error:
         raise EquilibriumError(
             f"start: the vehicle does not settle at start.speed = {scenario.start.speed:g} m/s at "

@@ -135,6 +135,23 @@ def test_3d_eu07_start_up_matches_the_longitudinal_model(builtin_scenario):
     assert float(travelled[-1]) == pytest.approx(float(longitudinal.distance[-1]), rel=1e-2)
 
 
+def test_standing_on_irregular_track_the_locomotive_starts_at_rest(builtin_scenario):
+    """The 3-D EU07 stands on ORE B176 low irregular track until its first notch (0.5 s). It starts
+    in its static equilibrium on those rails, so nothing moves before traction: every wheel load
+    stays within 1e-3 of its start value over 0.45 s (measured 3e-5), and the loads add up to the
+    locomotive's weight (1e-3, as on perfect track). Placed from the ideal track's equilibrium
+    instead, as a rolling start is, its wheel loads started between 49 and 112 kN and swung to
+    about 98 kN within 0.1 s."""
+    data = builtin_scenario("eu07-3d-startup")
+    data.update(duration=0.45, output_interval=0.005)
+    ds = locodyn.run(data)
+    assert ds.attrs["complete"] == 1
+    q = ds.wheel_vertical_force
+    start = q.isel(time=0)
+    assert float(np.max(np.abs(q - start))) < 1e-3 * float(start.max())
+    assert float(start.sum()) == pytest.approx(load_multibody("eu07-3d").total_mass() * G, rel=1e-3)
+
+
 def _cli(*arguments):
     return subprocess.run([sys.executable, "-m", "locodyn", *arguments], capture_output=True, text=True,
                           timeout=600)

@@ -62,6 +62,7 @@ SCENARIO_PARAMETERS: dict[str, tuple[str, str]] = {
     "solver.rtol": ("1", "relative tolerance of the integrator"),
     "solver.max_step": ("s", "largest internal step (0 = unbounded)"),
     "solver.max_order": ("1", "highest BDF order"),
+    "solver.linear_solver": ("", "linear solver of the Newton iterations"),
     "output_variables": ("", "result variables kept"),
     "curve_resistance": ("1", "curve resistance on a route's curves (1 = on)"),
     "brake.locomotive": ("1", "locomotive's own brake in use (1 = on)"),

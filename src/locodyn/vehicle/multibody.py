@@ -415,7 +415,8 @@ def follow_rails(system, y: np.ndarray) -> None:
 
     At speed the vehicle has no steady state on irregular rails (they move under it), so a run
     starts from the steady state on the ideal track, placed onto the real one this way; what
-    is left of the start is the vehicle's response to the short waves."""
+    is left of the start is the vehicle's response to the short waves. Standing still it has
+    one, and this placement is the first guess of its search (``simulation.initial_state``)."""
     tables = system.table("rigid_body")
     track = tables.d
     out = np.zeros(len(TRACK_OUTPUTS))
