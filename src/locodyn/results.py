@@ -175,8 +175,9 @@ class StreamingWriter:
         """Append rows: times [s] and their samples (time, column)."""
         import netCDF4
 
+        creating = self.rows == 0
         try:
-            if self.rows == 0:
+            if creating:
                 ds = build_dataset(self.outputs, times, samples, self.attrs)
                 for name, variable in self.static.items():
                     ds[name] = variable
@@ -193,7 +194,10 @@ class StreamingWriter:
                         f.variables[output.variable][first:last, ...] = _variable_values(
                             output, self.coords, samples)
         except BaseException:
-            self.temporary.unlink(missing_ok=True)
+            # a half-created file is removed; an append interrupted (Ctrl-C, SIGTERM) leaves the
+            # rows before it in a closed, readable file, and writing the same rows again finishes it
+            if creating:
+                self.temporary.unlink(missing_ok=True)
             raise
         self.rows += len(times)
 

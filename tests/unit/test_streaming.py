@@ -93,3 +93,35 @@ def test_an_error_during_the_run_keeps_the_file_marked_incomplete(tmp_path, monk
     with xr.open_dataset(tmp_path / "run.nc", engine="h5netcdf") as ds:
         assert ds.attrs["complete"] == 0 and "disk gone" in ds.attrs["message"]
         assert ds.sizes["time"] >= 40
+
+
+def test_an_interrupt_while_a_chunk_is_appended_keeps_every_row(tmp_path, in_memory, monkeypatch):
+    """Ctrl-C or SIGTERM arriving while a chunk is appended (here between two variables' writes of
+    the third chunk): the rows written before stay in the closed file, the run ends marked
+    interrupted and its last flush writes that chunk again; the file holds every sample up to the
+    interrupt, equal to the uninterrupted run's."""
+    from locodyn import results
+
+    monkeypatch.setattr(segments, "CHUNK_ROWS", 40)
+    original = results._variable_values
+    calls = {"appends": 0, "interrupted": False}
+
+    def interrupted_once(output, coords, samples):
+        if samples.shape[0] == 40:  # an appended chunk (the first write holds one row)
+            calls["appends"] += 1
+            if calls["appends"] == 2 * len(in_memory.data_vars) // 3 and not calls["interrupted"]:
+                calls["interrupted"] = True
+                raise KeyboardInterrupt
+        return original(output, coords, samples)
+
+    monkeypatch.setattr(results, "_variable_values", interrupted_once)
+    path = locodyn.run_to_netcdf(SHORT, tmp_path / "run.nc")
+    assert calls["interrupted"]
+    with xr.open_dataset(path, engine="h5netcdf") as ds:
+        assert ds.attrs["complete"] == 0
+        assert ds.attrs["message"].startswith("interrupted by the user at t = ")
+        rows = ds.sizes["time"]
+        assert rows >= 41
+        for name in ("speed", "armature_current", "line_current"):
+            np.testing.assert_array_equal(ds[name].values, in_memory[name].values[:rows], err_msg=name)
+    assert not list(tmp_path.glob("*.part"))
