@@ -346,8 +346,8 @@ def initial_state(scenario: Scenario, system: System, compiled: Compiled, data) 
     springs, wheels rolling). Rolling, it has no steady state on irregular rails (they move under
     it): the ideal track's is placed onto them (:func:`~locodyn.vehicle.multibody.follow_rails`).
     Standing still, it settles on the real rails, searched from that placement; where that search
-    fails (free wheelsets: standing, their rolling contacts give no tangential equations), the
-    placement is kept as at speed."""
+    fails (Manchester vehicle 1 standing on ORE B176 high track), the placement is kept as at
+    speed."""
     if scenario.model != "multibody":
         y = np.zeros(system.state_count)
         rolling_start(system, scenario.start.speed, y)
