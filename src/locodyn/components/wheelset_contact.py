@@ -116,22 +116,31 @@ def _hertz(flat):
 
 @njit(cache=True)
 def _tables(i, p, l, d):
-    """The instance's Hertz table, contact table and scratch arrays (views of its data blob)."""
+    """The instance's contact table and scratch arrays (views of its data blob; the Hertz table
+    before them is read by :func:`_hertz_of`)."""
     blob = d[l[i, L.data]:]
     nh, nt = int(p[i, P.hertz_size]), int(p[i, P.table_size])
     scratch = blob[nh + nt:nh + nt + 2 * SLOTS * N_QUANTITIES + 2]
     contacts = scratch[:2 * SLOTS * N_QUANTITIES].reshape((2, SLOTS, N_QUANTITIES))
-    return _hertz(blob[:nh]), unpack_table(blob[nh:nh + nt]), contacts, scratch[2 * SLOTS * N_QUANTITIES:]
+    return unpack_table(blob[nh:nh + nt]), contacts, scratch[2 * SLOTS * N_QUANTITIES:]
+
+
+@njit(cache=True)
+def _hertz_of(i, p, l, d):
+    start = l[i, L.data]
+    return _hertz(d[start:start + int(p[i, P.hertz_size])])
 
 
 @njit(cache=True)
 def _pose(i, side, s, p, l, table, contacts, rest):
-    """A wheel against its rail: (lateral displacement over the rail [m], height over the
-    table's rest position [m], roll over it [rad]); the table's points at it into contacts."""
-    m, t = l[i, L.motion], l[i, L.track]
-    lateral = s[m + M.y] - s[t + RAIL_OFFSET + 4 * side]
+    """A wheel against its rail: (the rail's first signal, the lateral displacement over the
+    rail [m], the height over the table's rest position [m], the roll over it [rad]); the
+    table's points at it into contacts."""
+    m = l[i, L.motion]
+    rail = l[i, L.track] + RAIL_OFFSET + 4 * side
+    lateral = s[m + M.y] - s[rail]
     interpolate_contacts(table, lateral, 0.0, contacts, rest, side)
-    return lateral, s[m + M.z] - p[i, P.wheel_radius] - rest[1], s[m + M.roll] - rest[0]
+    return rail, lateral, s[m + M.z] - p[i, P.wheel_radius] - rest[1], s[m + M.roll] - rest[0]
 
 
 @njit(cache=True)
@@ -143,14 +152,13 @@ def _gap(c, lateral, rail_height, dz, droll):
 @njit(cache=True)
 def _wheel(i, side, y, dydt, s, p, l, x, d, hertz, table, contacts, rest, r):
     """One wheel's contact points: forces into the body's sums, the creep states' rates."""
-    m, t = l[i, L.motion], l[i, L.track]
+    m = l[i, L.motion]
     sign = 1.0 if side == 0 else -1.0
-    rail = t + RAIL_OFFSET + 4 * side
+    rail, lateral, dz, droll = _pose(i, side, s, p, l, table, contacts, rest)
     rail_lateral, rail_heading = s[rail], s[rail + 1]
     rail_height, rail_slope = s[rail + 2], s[rail + 3]
     yaw = s[m + M.yaw] - rail_heading
     speed = s[m + M.frame_speed]
-    lateral, dz, droll = _pose(i, side, s, p, l, table, contacts, rest)
     radius0 = p[i, P.wheel_radius]
     height = s[m + M.z]
     vx, vy, vz = s[m + M.velocity_x], s[m + M.velocity_y], s[m + M.velocity_z]
@@ -273,7 +281,8 @@ def _wheel(i, side, y, dydt, s, p, l, x, d, hertz, table, contacts, rest, r):
 def forces(t, y, dydt, s, p, l, x, d):
     """Contact forces of both wheels of every wheelset on its body and drive."""
     for i in range(p.shape[0]):
-        hertz, table, contacts, rest = _tables(i, p, l, d)
+        hertz = _hertz_of(i, p, l, d)
+        table, contacts, rest = _tables(i, p, l, d)
         m, tr = l[i, L.motion], l[i, L.track]
         r = rotation(s[m + M.roll], 0.0, s[m + M.yaw])
         for side in range(2):
@@ -290,10 +299,10 @@ def derailment_margins(t, y, dydt, s, p, l, x, d):
     """Each wheel's distance from its table's edge and from the lift limit [m] (the events'
     signals: evaluated for the event function only, from the table lookup alone)."""
     for i in range(p.shape[0]):
-        _, table, contacts, rest = _tables(i, p, l, d)
+        table, contacts, rest = _tables(i, p, l, d)
         for side in range(2):
-            lateral, dz, droll = _pose(i, side, s, p, l, table, contacts, rest)
-            rail_height = s[l[i, L.track] + RAIL_OFFSET + 4 * side + 2]
+            rail, lateral, dz, droll = _pose(i, side, s, p, l, table, contacts, rest)
+            rail_height = s[rail + 2]
             lowest = math.inf
             for k in range(SLOTS):
                 if contacts[side, k, 0] == contacts[side, k, 0]:
