@@ -77,7 +77,19 @@ def resolve_scenario(scenario, overrides: dict | None = None) -> tuple[Scenario,
 def scenario_text(scenario: Scenario) -> str:
     """The scenario as TOML text (for a scenario given as a dict or object)."""
     data = scenario.model_dump(mode="json", exclude_none=True)
-    return tomli_w.dumps(data)
+    return tomli_w.dumps(_with_infinities(data, scenario.model_dump(mode="python", exclude_none=True)))
+
+
+def _with_infinities(data, python):
+    """The JSON-mode dump with the infinite floats it turned into None put back (TOML has inf)."""
+    if isinstance(python, float) and not math.isfinite(python):
+        return python
+    if isinstance(data, dict) and isinstance(python, dict):
+        return {k: _with_infinities(data.get(k), v) for k, v in python.items() if k in data or
+                (isinstance(v, float) and not math.isfinite(v))}
+    if isinstance(data, list) and isinstance(python, (list, tuple)) and len(data) == len(python):
+        return [_with_infinities(d, v) for d, v in zip(data, python)]
+    return data
 
 
 def train_setup(scenario: Scenario) -> TrainData | None:
@@ -318,6 +330,8 @@ def build(scenario="eu07-startup", overrides: dict | None = None, extend=None) -
     started = time.perf_counter()
     compiled = compile_system(system)
     data = userdata(system)
+    rates = np.zeros(system.state_count)
+    system.evaluator = lambda t, y: compiled.evaluate(float(t), np.asarray(y, dtype=float), rates, data, True)
     fill_linear_block(compiled, system, data)
     system.keep_initial()
     warm_up(compiled.rhs, compiled.events, system.event_directions, compiled.jacobian, compiled.sample,
@@ -512,8 +526,11 @@ def _attributes(simulation: Simulation, result) -> dict:
         if hasattr(hybrid, "extremes"):
             attrs.update(hybrid.extremes())
     if scenario.model == "multibody":
+        steady = scenario.vehicle_description().schema.wheel_rail.steady_creep()
+        creep = ("transient creepage and spin" if steady == math.inf else
+                 f"transient creepage and spin below {steady:g} m/s, steady above")
         attrs["model"] = (f"multibody (3-D bodies on the track), {scenario.drivetrain} drive train, "
-                          f"{law} creep law with transient creepage and spin")
+                          f"{law} creep law with {creep}")
         attrs["hold_speed"] = int(scenario.start.hold_speed)
     return attrs
 

@@ -6,9 +6,12 @@ taken off, so gauge and alignment errors act on each wheel) and its yaw relative
 Every contact point of the table (tread, flange) is an elastic Hertz contact whose penetration
 comes from the wheelset's height and roll against the table's rest position and the rail's
 vertical irregularity; its ellipse from the curvatures there; its creep forces from transient
-creep with spin (:mod:`locodyn.contact.wheel_rail`). The forces and moments act on the wheelset
-body; the torque about the axle goes to the drive as an equivalent longitudinal force at the
-nominal radius.
+creep with spin (:mod:`locodyn.contact.wheel_rail`), or, while the wheelset runs faster than
+its steady-creep speed (``steady_creep_speed``, inf: never), from the steady creep law at the
+kinematic creepages (the transient's limit; the creep states then hold still). The switch is an
+event each way; on the way down the creep states start from the steady creepages, so the forces
+go on without a jump. The forces and moments act on the wheelset body; the torque about the axle
+goes to the drive as an equivalent longitudinal force at the nominal radius.
 
 The rail's longitudinal slope under the wheel tilts the normal and moves the contact point
 ahead by r dz/ds, so a wheel rolling over a dip exchanges energy with the vehicle's motion as it
@@ -29,7 +32,7 @@ from ..contact.geometry import CONTACT_QUANTITIES, N_QUANTITIES
 from ..contact.hertz import HertzTable, hertz_from_approach_kernel
 from ..contact.tables import interpolate_contacts, slot_weight, unpack_table
 from ..contact.creep import SETTINGS_SIZE
-from ..contact.wheel_rail import MINIMUM_SIZE, contact_frame, tangential_contact
+from ..contact.wheel_rail import MINIMUM_SIZE, contact_frame, steady_tangential_contact, tangential_contact
 from ..mechanics.track_frame import cross, rotation
 from ..track.lookup import RAIL_OFFSET
 from .base import Event, Hybrid, Kind, Output, Parameter, Port, State, Stage, StopRun, columns, kind_columns
@@ -56,6 +59,10 @@ PARAMETERS = (
     Parameter("table_end", "m", "last lateral displacement of the contact table"),
     Parameter("hertz_size", "1", "length of the Hertz table at the start of the data"),
     Parameter("table_size", "1", "length of the packed contact table after it"),
+    Parameter("steady_creep_speed", "m/s", "speed above which the creep forces are the steady law's "
+              "at the kinematic creepages (inf: transient creep at every speed)"),
+    Parameter("steady_creep", "1", "1 while the steady creep law acts (set at the events)",
+              discrete=True),
 ) + tuple(Parameter(f"creep_setting_{k}", "1", "creep law settings (contact.creep.creep_settings)")
           for k in range(SETTINGS_SIZE))
 STATES = (State("creep", "1", 1e-3, "transient creepages ξ_x, ξ_y [1] and spin φ [1/m] per "
@@ -99,7 +106,9 @@ P, L, _ = kind_columns(PARAMETERS, PORTS, uses_data=True)
 EVENTS = tuple(Event(f"{what}_{side}", -1, f"{text} ({side} wheel)")
                for what, text in (("flange_climb", "lateral displacement past the contact table's edge"),
                                   ("wheel_lift", "wheel lifted off its rail beyond the limit"))
-               for side in SIDES)
+               for side in SIDES) + (
+    Event("steady_creep", 0, "the wheelset's speed crosses its steady-creep speed"),)
+N_EVENTS = len(EVENTS)
 
 
 def pack_hertz(table: HertzTable) -> np.ndarray:
@@ -168,6 +177,7 @@ def _wheel(i, side, y, dydt, s, p, l, x, d, hertz, table, contacts, rest, r):
     oy = s[m + M.angular_velocity_y] + wheel_spin * ay_
     oz = s[m + M.angular_velocity_z] + wheel_spin * az_
     settings = p[i, P.creep_setting_0:P.creep_setting_0 + SETTINGS_SIZE]
+    steady = p[i, P.steady_creep] != 0.0
     fsum_x = fsum_y = fsum_z = 0.0
     msum_x = msum_y = msum_z = 0.0
     axle_torque = 0.0
@@ -176,7 +186,7 @@ def _wheel(i, side, y, dydt, s, p, l, x, d, hertz, table, contacts, rest, r):
         c = contacts[side, k]
         state = x[i] + 3 * point
         if c[0] != c[0]:  # no such contact point here: its deformation relaxes
-            relax = abs(speed) / (p[i, P.relaxation_factor] * MINIMUM_SIZE)
+            relax = 0.0 if steady else abs(speed) / (p[i, P.relaxation_factor] * MINIMUM_SIZE)
             for q in range(3):
                 dydt[state + q] = -relax * y[state + q]
             for name in (L.normal_force, L.longitudinal_force, L.lateral_force, L.spin_moment,
@@ -184,9 +194,8 @@ def _wheel(i, side, y, dydt, s, p, l, x, d, hertz, table, contacts, rest, r):
                 s[l[i, name] + point] = 0.0
             for name in (L.position_wheel, L.position_rail, L.contact_angle):
                 s[l[i, name] + point] = math.nan
-            s[l[i, L.creepage_x] + point] = y[state]
-            s[l[i, L.creepage_y] + point] = y[state + 1]
-            s[l[i, L.spin] + point] = y[state + 2]
+            for q, name in enumerate((L.creepage_x, L.creepage_y, L.spin)):
+                s[l[i, name] + point] = 0.0 if steady else y[state + q]
             continue
         angle = c[Q.contact_angle]
         radius = c[Q.rolling_radius]
@@ -226,11 +235,19 @@ def _wheel(i, side, y, dydt, s, p, l, x, d, hertz, table, contacts, rest, r):
         normal *= weight
         a *= weight
         b *= weight
-        fx, fy, mz, rx, ry, rs, _ = tangential_contact(
-            int(p[i, P.creep_law]), settings, a, b, normal, y[state], y[state + 1], y[state + 2],
-            fade * slip_x, fade * slip_y, fade * spin_slip, rolling, p[i, P.relaxation_factor],
-            p[i, P.damping_time], p[i, P.static_friction], p[i, P.shear_modulus], p[i, P.poisson_ratio])
-        dydt[state], dydt[state + 1], dydt[state + 2] = rx, ry, rs
+        if steady:
+            fx, fy, mz, xi_x, xi_y, phi, _ = steady_tangential_contact(
+                int(p[i, P.creep_law]), settings, a, b, normal, fade * slip_x, fade * slip_y,
+                fade * spin_slip, rolling, p[i, P.static_friction], p[i, P.shear_modulus],
+                p[i, P.poisson_ratio])
+            dydt[state], dydt[state + 1], dydt[state + 2] = 0.0, 0.0, 0.0
+        else:
+            xi_x, xi_y, phi = y[state], y[state + 1], y[state + 2]
+            fx, fy, mz, rx, ry, rs, _ = tangential_contact(
+                int(p[i, P.creep_law]), settings, a, b, normal, xi_x, xi_y, phi,
+                fade * slip_x, fade * slip_y, fade * spin_slip, rolling, p[i, P.relaxation_factor],
+                p[i, P.damping_time], p[i, P.static_friction], p[i, P.shear_modulus], p[i, P.poisson_ratio])
+            dydt[state], dydt[state + 1], dydt[state + 2] = rx, ry, rs
         gx = fx * ex + fy * tx + normal * nx
         gy = fx * ey + fy * ty + normal * ny
         gz = fx * ez + fy * tz + normal * nz
@@ -249,9 +266,9 @@ def _wheel(i, side, y, dydt, s, p, l, x, d, hertz, table, contacts, rest, r):
         s[l[i, L.longitudinal_force] + point] = fx
         s[l[i, L.lateral_force] + point] = fy
         s[l[i, L.spin_moment] + point] = mz
-        s[l[i, L.creepage_x] + point] = y[state]
-        s[l[i, L.creepage_y] + point] = y[state + 1]
-        s[l[i, L.spin] + point] = y[state + 2]
+        s[l[i, L.creepage_x] + point] = xi_x
+        s[l[i, L.creepage_y] + point] = xi_y
+        s[l[i, L.spin] + point] = phi
         s[l[i, L.semi_axis_a] + point] = a
         s[l[i, L.semi_axis_b] + point] = b
         s[l[i, L.position_wheel] + point] = c[Q.wheel_lateral_position]
@@ -316,18 +333,58 @@ def derailment_margins(t, y, dydt, s, p, l, x, d):
 
 @njit(cache=True)
 def margins(t, y, g, s, p, l, x, d):
+    n = N_EVENTS
     for i in range(p.shape[0]):
         for e in range(4):
-            g[4 * i + e] = s[l[i, L.margins] + e]
+            g[n * i + e] = s[l[i, L.margins] + e]
+        threshold = p[i, P.steady_creep_speed]
+        speed = abs(s[l[i, L.motion] + M.frame_speed])
+        g[n * i + 4] = speed - threshold if threshold < math.inf else -1.0
 
 
-class Derailment(Hybrid):
-    """Ends the run when a wheel climbs past its table or lifts off: a derailment."""
+class ContactModes(Hybrid):
+    """Switches each wheelset between transient and steady creep at its steady-creep speed;
+    ends the run when a wheel climbs past its table or lifts off: a derailment."""
 
     def __init__(self, system, tables):
+        self.system, self.tables = system, tables
         self.instances = tables.instances
+        self.entries: list = []
+
+    def start(self, y) -> None:
+        p = self.tables.p
+        p[:, P.steady_creep] = 0.0
+        self.entries = []
+        if not np.isfinite(p[:, P.steady_creep_speed]).any():
+            return
+        s = self.system.evaluate_signals(0.0, y)
+        for row in range(p.shape[0]):
+            if abs(s[self.tables.l[row, L.motion] + M.frame_speed]) > p[row, P.steady_creep_speed]:
+                self._switch(row, 0.0, y)
+
+    def _switch(self, row, t, y) -> None:
+        q = self.tables.p[row]
+        label = f"wheelset {self.instances[row].coords.get('wheelset', row + 1)}"
+        if q[P.steady_creep] == 0.0:
+            q[P.steady_creep] = 1.0
+            self.entries.append((t, f"{label}: steady creep above {q[P.steady_creep_speed]:g} m/s"))
+            return
+        # still steady here: the creepage ports hold the kinematic creepages the states take on
+        s = self.system.evaluate_signals(t, y)
+        links, first = self.tables.l[row], self.tables.x[row]
+        for point in range(POINTS):
+            for q_, port in enumerate((L.creepage_x, L.creepage_y, L.spin)):
+                y[first + 3 * point + q_] = s[links[port] + point]
+        q[P.steady_creep] = 0.0
+        self.entries.append((t, f"{label}: transient creep below {q[P.steady_creep_speed]:g} m/s"))
+
+    def log(self) -> list:
+        return list(self.entries)
 
     def at_event(self, row, event, t, y):
+        if event == "steady_creep":
+            self._switch(row, t, y)
+            return
         what, side = event.rsplit("_", 1)
         wheelset = self.instances[row].coords.get("wheelset", row + 1)
         text = ("flange climb: the wheel ran past the contact table's edge (beyond the profile)"
@@ -351,8 +408,8 @@ KIND = Kind(
                   writes=("margins",), role="event")),
     events=EVENTS,
     event_kernel=margins,
-    event_reads=("margins",),
-    hybrid=Derailment,
+    event_reads=("margins", "motion"),
+    hybrid=ContactModes,
     outputs=(
         Output("contact_force_normal", "normal_force", "N", "wheel-rail normal force", _PER_POINT),
         Output("contact_force_longitudinal", "longitudinal_force", "N",
@@ -360,9 +417,9 @@ KIND = Kind(
         Output("contact_force_lateral", "lateral_force", "N",
                "lateral creep force on the wheel, contact frame", _PER_POINT),
         Output("spin_moment", "spin_moment", "N m", "spin creep moment on the wheel", _PER_POINT),
-        Output("creepage_longitudinal", "creepage_x", "1", "longitudinal creepage (transient)", _PER_POINT),
-        Output("creepage_lateral", "creepage_y", "1", "lateral creepage (transient)", _PER_POINT),
-        Output("spin_creepage", "spin", "1/m", "spin creepage (transient)", _PER_POINT),
+        Output("creepage_longitudinal", "creepage_x", "1", "longitudinal creepage (transient, or kinematic above the steady-creep speed)", _PER_POINT),
+        Output("creepage_lateral", "creepage_y", "1", "lateral creepage (transient, or kinematic above the steady-creep speed)", _PER_POINT),
+        Output("spin_creepage", "spin", "1/m", "spin creepage (transient, or kinematic above the steady-creep speed)", _PER_POINT),
         Output("contact_semi_axis_a", "semi_axis_a", "m", "contact ellipse semi-axis along the rolling "
                "direction", _PER_POINT),
         Output("contact_semi_axis_b", "semi_axis_b", "m", "contact ellipse lateral semi-axis", _PER_POINT),

@@ -27,6 +27,10 @@ standstill the contact sticks with the force of its deformation (:mod:`.transien
 the mean of the circumferential and the forward speed; L the relaxation length of
 :func:`.transient_creep.relaxation_length_factor`. Forces from the creep law (by id, any of the
 library's), damped like :func:`.transient_creep.longitudinal_contact` and bounded by μN.
+
+Rolling fast, the states follow the kinematics within the relaxation time L/V (about 0.2 ms at
+55 m/s) and add to the model only stiff, fast modes: :func:`steady_tangential_contact` is their
+limit, the steady creep law at the kinematic creepages, for use above a chosen speed.
 """
 
 import math
@@ -94,11 +98,40 @@ def tangential_contact(law_id, settings, a, b, normal_force, creepage_x, creepag
         secant_y = creep_forces_with_coefficients(law_id, a, b, normal_force, 0.0, small, 0.0,
                                                   static_friction, shear_modulus, c11, c22, c23,
                                                   slip_velocity, settings)[1] / small
-    fx += secant_x * damping_time * rate_x
-    fy += secant_y * damping_time * rate_y
-    bound = friction * normal_force
+    fx, fy = _bounded(fx + secant_x * damping_time * rate_x, fy + secant_y * damping_time * rate_y,
+                      friction * normal_force)
+    return fx, fy, mz, rate_x, rate_y, rate_spin, friction
+
+
+@njit(cache=True)
+def steady_tangential_contact(law_id, settings, a, b, normal_force, slip_x, slip_y, spin_slip,
+                              rolling_speed, static_friction, shear_modulus, poisson_ratio):
+    """Creep forces on the wheel of one rolling contact point from the steady creep law.
+
+    The limit of :func:`tangential_contact` when the deformation follows the kinematics without
+    lag (its relaxation time L/V short against the motion): the creepages are the kinematic
+    ones, ξ_x = w_x/V, ξ_y = w_y/V, φ = Ω·n/V, and the deformation's damping vanishes. Arguments
+    as there; rolling_speed V > 0 [m/s]. Returns (F_x, F_y [N], M_z [N·m], ξ_x, ξ_y [1],
+    φ [1/m], μ [1]).
+    """
+    slip_velocity = math.sqrt(slip_x * slip_x + slip_y * slip_y)
+    friction = contact_friction(law_id, static_friction, slip_velocity, settings)
+    creepage_x, creepage_y, spin = slip_x / rolling_speed, slip_y / rolling_speed, spin_slip / rolling_speed
+    if not (a > 0.0 and b > 0.0 and normal_force > 0.0):
+        return 0.0, 0.0, 0.0, creepage_x, creepage_y, spin, friction
+    c11, c22, c23 = kalker_coefficients_kernel(a / b, poisson_ratio)
+    fx, fy, mz = creep_forces_with_coefficients(
+        law_id, a, b, normal_force, creepage_x, creepage_y, spin, static_friction, shear_modulus,
+        c11, c22, c23, slip_velocity, settings)
+    fx, fy = _bounded(fx, fy, friction * normal_force)
+    return fx, fy, mz, creepage_x, creepage_y, spin, friction
+
+
+@njit(cache=True)
+def _bounded(fx, fy, bound):
+    """The tangential force (fx, fy) [N], scaled down to the friction bound [N] if beyond it."""
     magnitude = math.sqrt(fx * fx + fy * fy)
     if magnitude > bound:
-        fx *= bound / magnitude
-        fy *= bound / magnitude
-    return fx, fy, mz, rate_x, rate_y, rate_spin, friction
+        scale = bound / magnitude
+        return fx * scale, fy * scale
+    return fx, fy

@@ -189,6 +189,16 @@ class System:
             if kind.hybrid is not None
         ]
 
+    evaluator = None  # set once compiled: evaluator(t, y) fills the signals at (t, y)
+
+    def evaluate_signals(self, t: float, y) -> np.ndarray:
+        """Every signal at time t [s] and state y (outputs and event signals included), for a
+        kind's Python part deciding between segments; a view of the signal vector."""
+        if self.evaluator is None:
+            raise AssemblyError("the system is not compiled: its signals cannot be evaluated")
+        self.evaluator(t, y)
+        return self.signals
+
     def keep_initial(self) -> None:
         """Remember the flat float array as it is now (after computed blocks are filled in) as
         the state every run starts from."""

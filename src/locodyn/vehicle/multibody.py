@@ -175,6 +175,7 @@ def build_multibody(vehicle: MultibodyVehicle, run: TrackRun) -> SystemBuilder:
                                              table, shear, nu),
             "static_friction": friction, "creep_law": law,
             "lift_limit": _v(wheel_rail.lift_limit, "m"),
+            "steady_creep_speed": wheel_rail.steady_creep(),
             "max_separation": table.max_separation,
             "table_start": float(table.lateral_displacement[0]),
             "table_end": float(table.lateral_displacement[-1]),

@@ -228,6 +228,9 @@ class WheelRail(_Strict):
     tangential_damping_time: Value
     normal_damping_ratio: Value
     lift_limit: Value
+    steady_creep_speed: Value | None = None
+    """[m/s] above it the steady creep law at the kinematic creepages; absent: transient creep
+    at every speed."""
 
     @model_validator(mode="after")
     def _check(self):
@@ -253,7 +256,17 @@ class WheelRail(_Strict):
         if ratio > 1.0:
             raise ValueError(f"normal_damping_ratio = {ratio}: at most 1 (critical damping)")
         quantity(self.lift_limit, "m", positive=True, what="lift_limit")
+        self.steady_creep()
         return self
+
+    def steady_creep(self) -> float:
+        """The steady-creep speed [m/s]; inf (absent, or given as inf): transient creep always."""
+        entry = self.steady_creep_speed
+        if entry is None:
+            return math.inf
+        if entry.value == math.inf:
+            return quantity(entry.model_copy(update={"value": 1.0}), "m/s", what="steady_creep_speed") * math.inf
+        return quantity(entry, "m/s", positive=True, what="steady_creep_speed")
 
 
 class Resistance(_Strict):
