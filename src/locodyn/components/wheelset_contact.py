@@ -9,8 +9,9 @@ vertical irregularity; its ellipse from the curvatures there; its creep forces f
 creep with spin (:mod:`locodyn.contact.wheel_rail`), or, while the wheelset runs faster than
 its steady-creep speed (``steady_creep_speed``, inf: never), from the steady creep law at the
 kinematic creepages (the transient's limit; the creep states then hold still). The switch is an
-event each way; on the way down the creep states start from the steady creepages, so the forces
-go on without a jump. The forces and moments act on the wheelset body; the torque about the axle
+event each way, back up 2 % above the steady-creep speed (a wheelset's speed oscillating about
+it does not switch at every swing); on the way down the creep states start from the steady
+creepages, so the forces go on without a jump. The forces and moments act on the wheelset body; the torque about the axle
 goes to the drive as an equivalent longitudinal force at the nominal radius.
 
 The rail's longitudinal slope under the wheel tilts the normal and moves the contact point
@@ -39,6 +40,7 @@ from .base import Event, Hybrid, Kind, Output, Parameter, Port, State, Stage, St
 from .rigid_body import M, N_MOTION
 
 SLOTS = 2
+STEADY_CREEP_HYSTERESIS = 0.02  # back to steady creep only 2 % above the speed it left it at
 CONFORMAL_FLOOR = 0.1  # smallest lateral curvature sum over the rolling one (see _wheel)
 SLOT_FADE_WIDTH = 0.05e-3  # [m] lateral range over which a contact point fades in or out (half a grid step)
 POINTS = 2 * SLOTS
@@ -338,6 +340,8 @@ def margins(t, y, g, s, p, l, x, d):
         for e in range(4):
             g[n * i + e] = s[l[i, L.margins] + e]
         threshold = p[i, P.steady_creep_speed]
+        if p[i, P.steady_creep] == 0.0:
+            threshold *= 1.0 + STEADY_CREEP_HYSTERESIS
         speed = abs(s[l[i, L.motion] + M.frame_speed])
         g[n * i + 4] = speed - threshold if threshold < math.inf else -1.0
 
