@@ -3,7 +3,8 @@
 Cases (each a built-in scenario, shortened to --seconds of simulated time):
 - the 3-D EU07 start-up on straight track with ORE B176 low irregularities, rigid drives;
 - the same with the flexible drive trains (drivetrain = "flexible");
-- Manchester vehicle 1 at 55 m/s on ORE B176 high track.
+- Manchester vehicle 1 at 55 m/s on ORE B176 high track, with its transient creep and with the
+  steady creep option above 10 m/s.
 
 Prints for each, after a warm-up run: state count, RHS / Jacobian / event calls, the real-time
 factor (simulated / integration wall time, best of --repeat), and the time per RHS, Jacobian and
@@ -30,6 +31,8 @@ CASES = (
     ("EU07 3-D start-up, ORE low, rigid drives", "eu07-3d-startup", {}),
     ("EU07 3-D start-up, ORE low, flexible drives", "eu07-3d-startup", {"drivetrain": "flexible"}),
     ("Manchester 1, 55 m/s, ORE high", "manchester-1-straight", {}),
+    ("Manchester 1, the same with steady creep above 10 m/s (an option)", "manchester-1-straight",
+     {"overrides": {"wheel_rail.steady_creep_speed": 10.0}}),
 )
 
 

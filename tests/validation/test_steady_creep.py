@@ -1,7 +1,8 @@
 """Steady creep above the steady-creep speed, transient creep below it, on a running vehicle.
 
-Manchester vehicle 1 (steady creep above 10 m/s in its description) on ORE B176 high track near
-that speed, speed free, and entering its benchmark curve at 55 m/s. References: the transient creep's own fixed point (its states equal the
+Manchester vehicle 1 with steady creep above 10 m/s (its description keeps transient creep at
+every speed; the override turns the option on) on ORE B176 high track near that speed, speed
+free, and entering its benchmark curve at 55 m/s. References: the transient creep's own fixed point (its states equal the
 kinematic creepages in steady rolling, locodyn.contact.wheel_rail), so at the switch the states
 must start from the steady creepages and the creep forces go on without a jump; the mode's rule
 (down at the steady-creep speed, up 2 % above it); and the transient run itself, which the
@@ -15,7 +16,8 @@ import locodyn
 from locodyn.analysis.signals import lowpass, sampling_rate
 from locodyn.components.wheelset_contact import STEADY_CREEP_HYSTERESIS
 
-STEADY_CREEP_SPEED = 10.0  # [m/s] manchester-1.toml
+STEADY_CREEP_SPEED = 10.0  # [m/s]
+STEADY = {"wheel_rail.steady_creep_speed": STEADY_CREEP_SPEED}
 
 
 def _run(builtin_scenario, speed, grade, duration):
@@ -23,6 +25,7 @@ def _run(builtin_scenario, speed, grade, duration):
     data.update(duration=duration, output_interval=1e-3)
     data["start"] = {"speed": speed, "hold_speed": False}
     data["track"]["elements"][0]["grade"] = grade
+    data["overrides"] = STEADY
     return locodyn.run(data)
 
 
@@ -93,8 +96,8 @@ def test_the_contact_takes_up_steady_creep_only_above_the_hysteresis(builtin_sce
 
 def test_steady_creep_is_the_transient_creeps_limit_through_a_curve_entry(builtin_scenario):
     """manchester-1-curve's first 2.5 s on ideal track (straight, then the 100 m transition into
-    R = 1200 m at 235 mm cant deficiency, the leading wheelset on its flange), once with the
-    description's steady creep above 10 m/s and once with transient creep throughout. The
+    R = 1200 m at 235 mm cant deficiency, the leading wheelset on its flange), once with steady
+    creep above 10 m/s and once with the description's transient creep throughout. The
     transient states lag the kinematics by L/V ≈ 0.2 ms at 55 m/s, a phase of ωL/V < 0.03 up to
     20 Hz, the band of EN 14363's evaluation: wheelset displacements and yaw, and the wheel
     forces filtered at 20 Hz, agree within 2 % of their largest values (measured 0.8–1.3 %;
@@ -103,9 +106,9 @@ def test_steady_creep_is_the_transient_creeps_limit_through_a_curve_entry(builti
     on its contacts' tangential stiffness at 250 Hz) are what steady creep leaves out."""
     data = builtin_scenario("manchester-1-curve")
     data["duration"] = 2.5
-    steady = locodyn.run(data)
-    data["overrides"] = {"wheel_rail.steady_creep_speed": float("inf")}
     transient = locodyn.run(data)
+    data["overrides"] = STEADY
+    steady = locodyn.run(data)
     assert steady.attrs["complete"] and transient.attrs["complete"]
     assert "steady creep above" in steady.attrs["events"] and "steady" not in transient.attrs["events"]
     rate = sampling_rate(steady.time.values)
