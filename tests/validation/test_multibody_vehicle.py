@@ -187,6 +187,10 @@ def test_a_derailment_ends_the_run_naming_wheel_and_time(tmp_path, builtin_scena
      "body B 'wheelset_9' is not in 'bodies'"),
     (lambda v: v["elements"]["secondary"]["stiffness"].update(value=[160e3, -1.0, 430e3]), "stiffness"),
     (lambda v: v["bodies"]["carbody"]["mass"].update(value=-32000.0), "mass"),
+    (lambda v: v["wheel_rail"]["steady_creep_speed"].update(value=-10.0),
+     "value steady_creep_speed: -10.0"),
+    (lambda v: v["wheel_rail"]["steady_creep_speed"].update(units="km/h"),
+     "units 'km/h': steady_creep_speed is in 'm/s'"),
 ])
 def test_a_bad_vehicle_description_is_refused_before_anything_runs(tmp_path, builtin_scenario, change, message):
     """An unknown body, a negative stiffness or mass: exit 2, one message naming the key, nothing

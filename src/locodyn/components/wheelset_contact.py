@@ -11,8 +11,9 @@ its steady-creep speed (``steady_creep_speed``, inf: never), from the steady cre
 kinematic creepages (the transient's limit; the creep states then hold still). The switch is an
 event each way, back up 2 % above the steady-creep speed (a wheelset's speed oscillating about
 it does not switch at every swing); on the way down the creep states start from the steady
-creepages, so the forces go on without a jump. The forces and moments act on the wheelset body; the torque about the axle
-goes to the drive as an equivalent longitudinal force at the nominal radius.
+creepages, so the forces go on without a jump. The forces and moments act on the wheelset
+body; the torque about the axle goes to the drive as an equivalent longitudinal force at the
+nominal radius.
 
 The rail's longitudinal slope under the wheel tilts the normal and moves the contact point
 ahead by r dz/ds, so a wheel rolling over a dip exchanges energy with the vehicle's motion as it
@@ -377,8 +378,8 @@ class ContactModes(Hybrid):
         s = self.system.evaluate_signals(t, y)
         links, first = self.tables.l[row], self.tables.x[row]
         for point in range(POINTS):
-            for q_, port in enumerate((L.creepage_x, L.creepage_y, L.spin)):
-                y[first + 3 * point + q_] = s[links[port] + point]
+            for component, port in enumerate((L.creepage_x, L.creepage_y, L.spin)):
+                y[first + 3 * point + component] = s[links[port] + point]
         q[P.steady_creep] = 0.0
         self.entries.append((t, f"{label}: transient creep below {q[P.steady_creep_speed]:g} m/s"))
 
@@ -421,9 +422,12 @@ KIND = Kind(
         Output("contact_force_lateral", "lateral_force", "N",
                "lateral creep force on the wheel, contact frame", _PER_POINT),
         Output("spin_moment", "spin_moment", "N m", "spin creep moment on the wheel", _PER_POINT),
-        Output("creepage_longitudinal", "creepage_x", "1", "longitudinal creepage (transient, or kinematic above the steady-creep speed)", _PER_POINT),
-        Output("creepage_lateral", "creepage_y", "1", "lateral creepage (transient, or kinematic above the steady-creep speed)", _PER_POINT),
-        Output("spin_creepage", "spin", "1/m", "spin creepage (transient, or kinematic above the steady-creep speed)", _PER_POINT),
+        Output("creepage_longitudinal", "creepage_x", "1", "longitudinal creepage (transient, or kinematic above the "
+               "steady-creep speed)", _PER_POINT),
+        Output("creepage_lateral", "creepage_y", "1", "lateral creepage (transient, or kinematic above the "
+               "steady-creep speed)", _PER_POINT),
+        Output("spin_creepage", "spin", "1/m", "spin creepage (transient, or kinematic above the "
+               "steady-creep speed)", _PER_POINT),
         Output("contact_semi_axis_a", "semi_axis_a", "m", "contact ellipse semi-axis along the rolling "
                "direction", _PER_POINT),
         Output("contact_semi_axis_b", "semi_axis_b", "m", "contact ellipse lateral semi-axis", _PER_POINT),

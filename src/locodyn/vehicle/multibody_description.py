@@ -71,14 +71,14 @@ def _number(value, what, positive=False, nonnegative=False, finite=True):
 
 
 def quantity(entry: Value, units: str, shape: str = "scalar", positive=False, nonnegative=False,
-             what: str = "value"):
+             what: str = "value", finite=True):
     """The checked value of an entry: units, shape ("scalar", "vector" of 3, "points": a list of
-    [x, y, z], "list" of numbers) and sign."""
+    [x, y, z], "list" of numbers) and sign; ``finite=False`` lets a scalar be inf."""
     if canonical_units(entry.units) != canonical_units(units):
         raise ValueError(f"units {entry.units!r}: {what} is in {units!r}; give it in those units")
     value = entry.value
     if shape == "scalar":
-        return _number(value, f"value {what}", positive, nonnegative)
+        return _number(value, f"value {what}", positive, nonnegative, finite)
     if shape == "vector":
         if not (isinstance(value, list) and len(value) == 3):
             raise ValueError(f"value {value!r}: {what} needs three numbers [x, y, z] [{units}]")
@@ -261,12 +261,10 @@ class WheelRail(_Strict):
 
     def steady_creep(self) -> float:
         """The steady-creep speed [m/s]; inf (absent, or given as inf): transient creep always."""
-        entry = self.steady_creep_speed
-        if entry is None:
+        if self.steady_creep_speed is None:
             return math.inf
-        if entry.value == math.inf:
-            return quantity(entry.model_copy(update={"value": 1.0}), "m/s", what="steady_creep_speed") * math.inf
-        return quantity(entry, "m/s", positive=True, what="steady_creep_speed")
+        return quantity(self.steady_creep_speed, "m/s", positive=True, what="steady_creep_speed",
+                        finite=False)
 
 
 class Resistance(_Strict):
