@@ -48,7 +48,10 @@ def scenario(name: str, seconds: float, changes: dict) -> dict:
 
 def per_call(simulation, repeat: int = 2000) -> tuple[float, float, float]:
     """[µs] per RHS, Jacobian and event-function call at the first state."""
-    compiled, data, y = simulation.compiled, simulation.userdata, simulation.initial.copy()
+    from locodyn.solver.segments import readonly
+
+    compiled, data = simulation.compiled, simulation.userdata
+    y = readonly(simulation.initial.copy())  # as the integrator passes it: the same compiled code
     n = y.size
     dydt = np.zeros(n)
     started = time.perf_counter()
@@ -56,10 +59,11 @@ def per_call(simulation, repeat: int = 2000) -> tuple[float, float, float]:
         compiled.rhs(0.0, y, dydt, data)
     rhs = (time.perf_counter() - started) / repeat
     jacobian = np.zeros((n, n))
-    compiled.jacobian(0.0, y, dydt, jacobian, data)  # a first call may specialise for these arrays
+    rates = readonly(dydt)
+    compiled.jacobian(0.0, y, rates, jacobian, data)
     started = time.perf_counter()
     for _ in range(repeat // 20):
-        compiled.jacobian(0.0, y, dydt, jacobian, data)
+        compiled.jacobian(0.0, y, rates, jacobian, data)
     jac = (time.perf_counter() - started) / (repeat // 20)
     events = np.zeros(max(len(simulation.system.event_directions), 1))
     compiled.events(0.0, y, events, data)

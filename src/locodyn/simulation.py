@@ -20,7 +20,7 @@ from ._version import __version__
 from .contact.creep import CREEP_LAWS
 from .results import StreamingWriter, build_dataset
 from .scenario import Scenario, ScenarioError, load_scenario, parse_scenario
-from .solver.segments import integrate, warm_up
+from .solver.segments import integrate, readonly, warm_up
 from .system.assembler import System
 from .system.codegen import Compiled, compile_system, fill_linear_block, userdata
 from .mechanics.braking import MATERIALS, application_time_constant, brake_friction
@@ -331,7 +331,7 @@ def build(scenario="eu07-startup", overrides: dict | None = None, extend=None) -
     compiled = compile_system(system)
     data = userdata(system)
     rates = np.zeros(system.state_count)
-    system.evaluator = lambda t, y: compiled.evaluate(float(t), np.asarray(y, dtype=float), rates, data, True)
+    system.evaluator = lambda t, y: compiled.rhs(float(t), readonly(np.asarray(y, dtype=float)), rates, data)
     fill_linear_block(compiled, system, data)
     system.keep_initial()
     warm_up(compiled.rhs, compiled.events, system.event_directions, compiled.jacobian, compiled.sample,

@@ -25,7 +25,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..simulation import HybridDispatch, Simulation, build, resolve_scenario, track_run
-from ..solver.segments import integrate
+from ..solver.segments import integrate, readonly
 from ..solver.equilibrium import EquilibriumError, newton_steady_state, steady_state
 from ..components import wheelset_contact
 from ..vehicle.multibody import rail_irregularities, steady_state_problem
@@ -219,7 +219,7 @@ class Linearisation:
         compiled, data = self.simulation.compiled, self.simulation.userdata
         if method == "compiled":
             J = np.zeros((n, n))
-            compiled.jacobian(0.0, y, np.zeros(n), J, data)
+            compiled.jacobian(0.0, readonly(y), readonly(np.zeros(n)), J, data)
             return J
         if method != "central":
             raise EvaluationError(f"method = {method!r}: allowed: 'compiled', 'central'")
@@ -227,12 +227,13 @@ class Linearisation:
         J = np.zeros((n, n))
         plus, minus = np.zeros(n), np.zeros(n)
         shifted = y.copy()
+        state = readonly(shifted)
         for j in self.states:
             h = step * scales[j]
             shifted[j] = y[j] + h
-            compiled.rhs(0.0, shifted, plus, data)
+            compiled.rhs(0.0, state, plus, data)
             shifted[j] = y[j] - h
-            compiled.rhs(0.0, shifted, minus, data)
+            compiled.rhs(0.0, state, minus, data)
             shifted[j] = y[j]
             J[:, j] = (plus - minus) / (2.0 * h)
         return J

@@ -12,6 +12,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import root
 
+from .segments import readonly
+
 
 class EquilibriumError(ValueError):
     """No steady state found; the message says how far the rates stayed from zero (a
@@ -31,13 +33,14 @@ def steady_state(rhs, userdata, y0, unknowns, equations, scales, rate_scales, t=
     if unknowns.size != equations.size:
         raise ValueError(f"{unknowns.size} unknowns for {equations.size} equations")
     y = np.array(y0, dtype=float)
+    state = readonly(y)
     dydt = np.zeros_like(y)
     scale = np.asarray(scales, dtype=float)
     rate_scale = np.asarray(rate_scales, dtype=float)
 
     def residual(x):
         y[unknowns] = x * scale
-        rhs(t, y, dydt, userdata)
+        rhs(t, state, dydt, userdata)
         return dydt[equations] / rate_scale
 
     solution = root(residual, y[unknowns] / scale, method="hybr", options={"xtol": 1e-12, "maxfev": 20000})
@@ -85,24 +88,25 @@ def newton_steady_state(rhs, jacobian, userdata, y0, unknowns, equations, scales
     el_scale = scale[inner]
     y = np.array(y0, dtype=float)
     dydt = np.zeros_like(y)
+    state, rates = readonly(y), readonly(dydt)
     shifted = np.zeros_like(y)
     J = np.zeros((y.size, y.size))
 
     def evaluate(x):
         y[outer_u] = x * outer_scale
         if el.size:
-            rhs(t, y, dydt, userdata)
+            rhs(t, state, dydt, userdata)
             base, rate = y[el].copy(), dydt[el].copy()
             y[el] = base + el_scale
-            rhs(t, y, shifted, userdata)
+            rhs(t, state, shifted, userdata)
             slope = (shifted[el] - rate) / el_scale  # −b_k
             with np.errstate(divide="ignore", invalid="ignore"):
                 y[el] = np.where(slope != 0.0, base - rate / slope, base)
-        rhs(t, y, dydt, userdata)
+        rhs(t, state, dydt, userdata)
         return dydt[outer_e] / outer_rate
 
     def reduced_jacobian():
-        jacobian(t, y, dydt, J, userdata)
+        jacobian(t, state, rates, J, userdata)
         A = J[np.ix_(outer_e, outer_u)]
         if el.size:
             D = J[np.ix_(el, el)]

@@ -229,6 +229,16 @@ class SparseJacobian:
         _gather(self.dense, self.rows, self.columns, values)
 
 
+def readonly(array: np.ndarray) -> np.ndarray:
+    """A read-only view of ``array`` (its values follow the array's), as CVODE passes its states:
+    a compiled function called with it runs the version compiled for the integrator instead of
+    compiling a second one for writable arrays (half a minute for a 3-D vehicle's right-hand
+    side)."""
+    view = array.view()
+    view.flags.writeable = False
+    return view
+
+
 def _solver(rhs, userdata, jacobian, sparsity, **options):
     """CVODE with the dense solver, or with the sparse one over ``sparsity`` (a boolean pattern)."""
     if sparsity is None:
@@ -263,7 +273,7 @@ def _diagnose(result, t, y, rhs, userdata, describe_state, atol):
     Without a non-finite value, the state whose rate is largest against its own tolerance scale.
     """
     rates = np.zeros_like(y)
-    rhs(t, y, rates, userdata)
+    rhs(t, readonly(y), rates, userdata)
     bad = np.flatnonzero(~np.isfinite(y) | ~np.isfinite(rates))
     describe = describe_state or str
     if bad.size:

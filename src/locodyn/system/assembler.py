@@ -192,8 +192,9 @@ class System:
     evaluator = None  # set once compiled: evaluator(t, y) fills the signals at (t, y)
 
     def evaluate_signals(self, t: float, y) -> np.ndarray:
-        """Every signal at time t [s] and state y (outputs and event signals included), for a
-        kind's Python part deciding between segments; a view of the signal vector."""
+        """The signals the right-hand side computes at time t [s] and state y (not those of the
+        output and event stages), for a kind's Python part deciding between segments; a view of
+        the signal vector."""
         if self.evaluator is None:
             raise AssemblyError("the system is not compiled: its signals cannot be evaluated")
         self.evaluator(t, y)
