@@ -399,6 +399,7 @@ class ContactModes(Hybrid):
 
 _PER_POINT = (("side", SIDES), ("contact_point", tuple(range(SLOTS))))
 _PER_SIDE = (("side", SIDES),)
+_CREEPAGE = " (transient, or kinematic above the steady-creep speed)"
 KIND = Kind(
     name="wheelset_contact",
     description=__doc__,
@@ -422,12 +423,9 @@ KIND = Kind(
         Output("contact_force_lateral", "lateral_force", "N",
                "lateral creep force on the wheel, contact frame", _PER_POINT),
         Output("spin_moment", "spin_moment", "N m", "spin creep moment on the wheel", _PER_POINT),
-        Output("creepage_longitudinal", "creepage_x", "1", "longitudinal creepage (transient, or kinematic above the "
-               "steady-creep speed)", _PER_POINT),
-        Output("creepage_lateral", "creepage_y", "1", "lateral creepage (transient, or kinematic above the "
-               "steady-creep speed)", _PER_POINT),
-        Output("spin_creepage", "spin", "1/m", "spin creepage (transient, or kinematic above the "
-               "steady-creep speed)", _PER_POINT),
+        Output("creepage_longitudinal", "creepage_x", "1", "longitudinal creepage" + _CREEPAGE, _PER_POINT),
+        Output("creepage_lateral", "creepage_y", "1", "lateral creepage" + _CREEPAGE, _PER_POINT),
+        Output("spin_creepage", "spin", "1/m", "spin creepage" + _CREEPAGE, _PER_POINT),
         Output("contact_semi_axis_a", "semi_axis_a", "m", "contact ellipse semi-axis along the rolling "
                "direction", _PER_POINT),
         Output("contact_semi_axis_b", "semi_axis_b", "m", "contact ellipse lateral semi-axis", _PER_POINT),

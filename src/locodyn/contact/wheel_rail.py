@@ -78,10 +78,9 @@ def tangential_contact(law_id, settings, a, b, normal_force, creepage_x, creepag
     rate_spin = (spin_slip - rolling_speed * spin) / length
     if not (a > 0.0 and b > 0.0 and normal_force > 0.0):
         return 0.0, 0.0, 0.0, rate_x, rate_y, rate_spin, friction
-    c11, c22, c23 = kalker_coefficients_kernel(a / b, poisson_ratio)
-    fx, fy, mz = creep_forces_with_coefficients(
-        law_id, a, b, normal_force, creepage_x, creepage_y, spin, static_friction, shear_modulus,
-        c11, c22, c23, slip_velocity, settings)
+    fx, fy, mz, c11, c22, c23 = _law_forces(law_id, settings, a, b, normal_force, creepage_x,
+                                            creepage_y, spin, slip_velocity, static_friction,
+                                            shear_modulus, poisson_ratio)
     # Kelvin–Voigt damping of the deformation with the law's secant stiffness (fades in sliding)
     small = 1e-9
     if creepage_x != 0.0:
@@ -119,12 +118,23 @@ def steady_tangential_contact(law_id, settings, a, b, normal_force, slip_x, slip
     creepage_x, creepage_y, spin = slip_x / rolling_speed, slip_y / rolling_speed, spin_slip / rolling_speed
     if not (a > 0.0 and b > 0.0 and normal_force > 0.0):
         return 0.0, 0.0, 0.0, creepage_x, creepage_y, spin, friction
+    fx, fy, mz, _, _, _ = _law_forces(law_id, settings, a, b, normal_force, creepage_x, creepage_y,
+                                      spin, slip_velocity, static_friction, shear_modulus,
+                                      poisson_ratio)
+    fx, fy = _bounded(fx, fy, friction * normal_force)
+    return fx, fy, mz, creepage_x, creepage_y, spin, friction
+
+
+@njit(cache=True)
+def _law_forces(law_id, settings, a, b, normal_force, creepage_x, creepage_y, spin, slip_velocity,
+                static_friction, shear_modulus, poisson_ratio):
+    """The creep law's (F_x, F_y [N], M_z [N·m]) at the creepages, and Kalker's C11, C22, C23 of
+    the ellipse (the transient contact's secant stiffnesses need them)."""
     c11, c22, c23 = kalker_coefficients_kernel(a / b, poisson_ratio)
     fx, fy, mz = creep_forces_with_coefficients(
         law_id, a, b, normal_force, creepage_x, creepage_y, spin, static_friction, shear_modulus,
         c11, c22, c23, slip_velocity, settings)
-    fx, fy = _bounded(fx, fy, friction * normal_force)
-    return fx, fy, mz, creepage_x, creepage_y, spin, friction
+    return fx, fy, mz, c11, c22, c23
 
 
 @njit(cache=True)
