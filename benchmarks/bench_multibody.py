@@ -9,8 +9,9 @@ Cases (each a built-in scenario, shortened to --seconds of simulated time):
 Prints for each, after a warm-up run: state count, RHS / Jacobian / event calls, the real-time
 factor (simulated / integration wall time, best of --repeat), and the time per RHS, Jacobian and
 event call measured on the run's first state, so that their shares of the wall time show; then
-the first-run compile time with an empty cache (a fresh process), the wall time of a cached
-`locodyn run` (interpreter start included), the peak memory and the size of a written result.
+the first-run compile time with an empty cache (a fresh process), the cached start (a fresh
+process up to the first integration step) and the wall time of a cached `locodyn run`
+(interpreter start included), the peak memory and the size of a written result.
 
 Usage: python benchmarks/bench_multibody.py [--seconds S] [--repeat N] [--skip-compile]
 """
@@ -111,6 +112,30 @@ print(time.perf_counter() - started)
 """
 
 
+CACHED_START = """
+import time, tomllib
+import locodyn.cli.simulation, locodyn.simulation
+from locodyn.scenario import builtin_scenarios
+data = tomllib.loads(builtin_scenarios()[{name!r}].read_text())
+data["duration"] = 0.01
+locodyn.simulation.build(data)
+print(time.time())
+"""
+
+
+def cached_start(name: str) -> float:
+    """[s] from launching the interpreter to a built 3-D system ready to integrate, compile
+    cache warm (what `locodyn run` does before its first step; the process's exit not counted),
+    best of three fresh processes."""
+    walls = []
+    for _ in range(3):
+        started = time.time()
+        out = subprocess.run([sys.executable, "-c", CACHED_START.format(name=name)], check=True,
+                             capture_output=True, text=True)
+        walls.append(float(out.stdout.split()[-1]) - started)
+    return min(walls)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=2.0, help="simulated time per case [s]")
@@ -120,6 +145,9 @@ def main() -> None:
     for label, name, changes in CASES:
         bench_case(label, name, changes, args.seconds, args.repeat)
 
+    for name in ("eu07-3d-startup", "manchester-1-straight"):
+        print(f"cached start of `locodyn run {name}` (interpreter start, imports, assembly, cached "
+              f"code, start state): {cached_start(name):.2f} s")
     with tempfile.TemporaryDirectory() as folder:
         out = os.path.join(folder, "run.nc")
         started = time.perf_counter()

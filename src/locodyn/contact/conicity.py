@@ -24,7 +24,6 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.integrate import cumulative_trapezoid, solve_ivp
 from scipy.optimize import brentq
 
 from .checks import ContactInputError, array, flag, number, work_limit
@@ -88,6 +87,9 @@ def rolling_radius_difference(wheelset, lateral_displacement, constrain_roll=Fal
 def _period(dr_of_y, start, centre, scale, guess):
     """Distance between two successive downward passes through ``centre`` of
     y'' = −Δr(y)/scale started at rest at ``start`` (a maximum)."""
+    # imported here, not with the module: scipy.integrate costs every locodyn start 0.3 s
+    from scipy.integrate import solve_ivp
+
     def rhs(_, state):
         return (state[1], -dr_of_y(state[0]) / scale)
 
@@ -112,6 +114,7 @@ def conicity_from_rolling_radius_difference(lateral_displacement, rolling_radius
     ``lateral_displacement`` [m] increasing, ``rolling_radius_difference`` [m] (left minus
     right, increasing through zero), ``amplitudes`` [m] > 0.
     """
+    from scipy.integrate import cumulative_trapezoid  # see _period
     y = array("lateral_displacement", lateral_displacement, ndim=1, unit="m")
     dr = array("rolling_radius_difference", rolling_radius_difference, ndim=1, unit="m")
     amps = _amplitudes(amplitudes, maximum=None)
