@@ -34,6 +34,7 @@ class AssemblyError(ValueError):
 
 
 # The header of I: where everything sits in the two arrays the compiled code receives.
+WORKSPACE_VECTORS = 6  # state-sized scratch vectors of the compiled functions (codegen)
 HEADER = ("sums", "descriptors", "kinds", "loops", "signals", "workspace", "jacobian_floats",
           "jacobian_floats_size", "jacobian_ints", "jacobian_ints_size", "outputs", "output_columns",
           "hub_floats", "hub_floats_size", "hub_ints", "hub_ints_size")
@@ -292,7 +293,7 @@ class System:
     def _pack(self) -> None:
         """Everything the compiled code reads, in two flat arrays (a short tuple to pass per call).
 
-        F (float64): signals | per kind its parameter table and data blob | workspace (5 n) |
+        F (float64): signals | per kind its parameter table and data blob | workspace (6 n) |
         Jacobian floats (scales, constant block of linear stages, evaluation counter).
         I (int64): header | per kind a descriptor | loops' zero ranges | per kind its links and
         state offsets | Jacobian ints (colour groups, pattern by column) | output sources, indices.
@@ -362,10 +363,11 @@ class System:
         # G_σ (H × H), T (H × n); blocks outside their pattern are never written and stay 0
         hub_floats = np.zeros(5 * hubs + 3 * n * hubs + hubs * hubs)
         hub_floats[:hubs] = self.hub_scales
-        header.update(workspace=f_size, jacobian_floats=f_size + 5 * n,
+        work = WORKSPACE_VECTORS * n
+        header.update(workspace=f_size, jacobian_floats=f_size + work,
                       jacobian_floats_size=jacobian_floats.size,
-                      hub_floats=f_size + 5 * n + jacobian_floats.size, hub_floats_size=hub_floats.size)
-        floats += [np.zeros(5 * n), jacobian_floats, hub_floats]
+                      hub_floats=f_size + work + jacobian_floats.size, hub_floats_size=hub_floats.size)
+        floats += [np.zeros(work), jacobian_floats, hub_floats]
         jacobian_ints, hub_ints = self._jacobian_ints()
         header.update(jacobian_ints=i_size, jacobian_ints_size=jacobian_ints.size,
                       hub_ints=i_size + jacobian_ints.size, hub_ints_size=hub_ints.size,
