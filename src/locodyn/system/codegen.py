@@ -32,6 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .assembler import WORKSPACE_VECTORS
 from .chain_rule import hold, hub_blocks, join_hubs
 from .views import flat
 from .views import tables as kind_tables
@@ -206,7 +207,7 @@ def source(system) -> tuple[str, dict]:
         "    # the state in the workspace's last vector: CVODE passes read-only arrays, the Jacobian's",
         "    # shifted state is writable, and every kernel would be compiled for both",
         "    n = state.shape[0]",
-        f"    y = _flat(F, I[{h['workspace']}] + 5 * n, n)",
+        f"    y = _flat(F, I[{h['workspace']}] + {WORKSPACE_VECTORS - 1} * n, n)",
         "    for j in range(n):",
         "        y[j] = state[j]",
         "    return y",
@@ -221,6 +222,8 @@ def source(system) -> tuple[str, dict]:
         f"    _evaluate_in(t, y, dydt, I, full, skip_linear, pin, HI, HV, S, {tables})",
         "",
         "",
+        "# the flags go in as np.bool_ / np.int64 values, never as literals: numba would compile",
+        "# the whole evaluation once per combination of literal flags its callers pass",
         "@njit(cache=True)",
         "def evaluate(t, y, dydt, u, full):",
         "    _evaluate(t, y, dydt, u[0], u[1], np.bool_(full), np.bool_(False), np.int64(0))",
@@ -264,7 +267,8 @@ def source(system) -> tuple[str, dict]:
         "    HI, HV = _hubs(F, I)",
         *_unpack(evaluated),
         "    for i in range(times.shape[0]):",
-        f"        _evaluate_in(times[i], states[i], rates, I, np.bool_(True), np.bool_(False), np.int64(0), HI, HV, S, {tables})",
+        f"        _evaluate_in(times[i], states[i], rates, I, np.bool_(True), np.bool_(False), "
+        f"np.int64(0), HI, HV, S, {tables})",
         "        for c in range(columns):",
         "            if I[o + c] == 0:",
         "                out[first + i, c] = F[I[o + columns + c]]",
