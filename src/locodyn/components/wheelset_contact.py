@@ -344,7 +344,7 @@ def margins(t, y, g, s, p, l, x, d):
         if p[i, P.steady_creep] == 0.0:
             threshold *= 1.0 + STEADY_CREEP_HYSTERESIS
         speed = abs(s[l[i, L.motion] + M.frame_speed])
-        g[n * i + 4] = speed - threshold if threshold < math.inf else -1.0
+        g[n * i + n - 1] = speed - threshold if threshold < math.inf else -1.0  # the last event
 
 
 class ContactModes(Hybrid):
@@ -365,36 +365,44 @@ class ContactModes(Hybrid):
         s = self.system.evaluate_signals(0.0, y)
         for row in range(p.shape[0]):
             if abs(s[self.tables.l[row, L.motion] + M.frame_speed]) > p[row, P.steady_creep_speed]:
-                self._switch(row, 0.0, y)
+                self._to_steady(row, 0.0)
 
-    def _switch(self, row, t, y) -> None:
+    def _wheelset(self, row) -> int:
+        return self.instances[row].coords.get("wheelset", row + 1)
+
+    def _to_steady(self, row, t) -> None:
         q = self.tables.p[row]
-        label = f"wheelset {self.instances[row].coords.get('wheelset', row + 1)}"
-        if q[P.steady_creep] == 0.0:
-            q[P.steady_creep] = 1.0
-            self.entries.append((t, f"{label}: steady creep above {q[P.steady_creep_speed]:g} m/s"))
-            return
+        q[P.steady_creep] = 1.0
+        self.entries.append((t, f"wheelset {self._wheelset(row)}: steady creep above "
+                                f"{q[P.steady_creep_speed]:g} m/s"))
+
+    def _to_transient(self, row, t, y) -> None:
         # still steady here: the creepage ports hold the kinematic creepages the states take on
         s = self.system.evaluate_signals(t, y)
         links, first = self.tables.l[row], self.tables.x[row]
         for point in range(POINTS):
             for component, port in enumerate((L.creepage_x, L.creepage_y, L.spin)):
                 y[first + 3 * point + component] = s[links[port] + point]
+        q = self.tables.p[row]
         q[P.steady_creep] = 0.0
-        self.entries.append((t, f"{label}: transient creep below {q[P.steady_creep_speed]:g} m/s"))
+        self.entries.append((t, f"wheelset {self._wheelset(row)}: transient creep below "
+                                f"{q[P.steady_creep_speed]:g} m/s"))
 
     def log(self) -> list:
         return list(self.entries)
 
     def at_event(self, row, event, t, y):
         if event == "steady_creep":
-            self._switch(row, t, y)
+            if self.tables.p[row, P.steady_creep] == 0.0:
+                self._to_steady(row, t)
+            else:
+                self._to_transient(row, t, y)
             return
         what, side = event.rsplit("_", 1)
-        wheelset = self.instances[row].coords.get("wheelset", row + 1)
         text = ("flange climb: the wheel ran past the contact table's edge (beyond the profile)"
                 if what == "flange_climb" else "wheel lift beyond the limit")
-        raise StopRun(f"derailment of wheelset {wheelset}, {side} wheel, at t = {t:.4f} s: {text}")
+        raise StopRun(f"derailment of wheelset {self._wheelset(row)}, {side} wheel, at t = {t:.4f} s: "
+                      f"{text}")
 
 
 _PER_POINT = (("side", SIDES), ("contact_point", tuple(range(SLOTS))))
