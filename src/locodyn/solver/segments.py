@@ -23,12 +23,14 @@ from __future__ import annotations
 import math
 import time as _time
 import warnings
+from contextlib import nullcontext
 from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit
 from scipy import sparse
 from sksundae.cvode import CVODE
+from threadpoolctl import threadpool_limits
 
 from ..components.base import StopRun
 
@@ -127,66 +129,67 @@ def integrate(
     if event_directions:
         events.terminal = [True] * len(event_directions)
         events.direction = list(event_directions)
-    solver = _solver(
-        rhs, userdata, jacobian, sparsity, rtol=rtol, atol=atol, max_step=max_step,
-        max_order=max_order, max_num_steps=500000,
-        eventsfn=events if event_directions else None, num_events=len(event_directions),
-    )
-    y = np.array(y0, dtype=float)
-    t = 0.0
-    hybrid.at_time(0.0, y)
-    samples.add(sample, np.zeros(1, dtype=np.int64), y[None, :], userdata)
-    samples.flush()  # a sink has a readable file from the start
-    next_index = 1
-    segments = 0
-    evaluations = 0
-    complete, message = True, "completed"
-    try:
-        while next_index < count:
-            segment_end = min(duration, hybrid.next_time(t))
-            stop = int(np.searchsorted(times, segment_end - 1e-12, side="left"))
-            inside = times[next_index:stop]
-            inside = inside[inside > t + 1e-12]
-            part_end = segment_end
-            if inside.size > MAX_SEGMENT_ROWS:  # solve the stretch in parts of bounded memory
-                part_end = float(inside[MAX_SEGMENT_ROWS])
-                inside = inside[:MAX_SEGMENT_ROWS]
-            tspan = np.concatenate(([t], inside, [part_end]))
-            result = solver.solve(tspan, y)
-            segments += 1
-            evaluations += int(result.nfev)
-            reached = np.asarray(result.t)
-            states = np.asarray(result.y)
-            # rows that are output times (the segment end is one only if it is on the output grid)
-            rows = np.flatnonzero(np.abs((reached / output_interval) - np.round(reached / output_interval)) < 1e-9)
-            rows = rows[(rows > 0) | (reached[rows] > t + 1e-12)]
-            rows = rows[np.round(reached[rows] / output_interval).astype(int) >= next_index]
-            if rows.size:
-                indices = np.round(reached[rows] / output_interval).astype(np.int64)
-                indices = indices[indices < count]
-                samples.add(sample, indices, states[rows[: indices.size]], userdata)
-                next_index = int(indices[-1]) + 1
-            t = float(reached[-1])
-            y = np.array(states[-1], dtype=float)
-            if not result.success:
-                complete = False
-                message = _diagnose(result, t, y, rhs, userdata, describe_state, atol)
-                break
-            if result.status == ROOT_RETURN:
-                for index in np.flatnonzero(np.asarray(result.i_events)[-1]):
-                    hybrid.at_event(int(index), t, y)
-            elif t >= segment_end - 1e-12 and segment_end < duration:
-                hybrid.at_time(segment_end, y)
-            if progress is not None:
-                progress(t)
-            if t >= duration - 1e-12:
-                break
-            if hasattr(hybrid, "done") and hybrid.done(t, y):
-                break
-    except KeyboardInterrupt:  # keep what was computed, marked incomplete
-        complete, message = False, f"interrupted by the user at t = {t:.6g} s"
-    except StopRun as stop:  # a kind ended the run (a derailment): keep what was computed
-        complete, message = False, str(stop)
+    with one_openmp_thread(sparsity):
+        solver = _solver(
+            rhs, userdata, jacobian, sparsity, rtol=rtol, atol=atol, max_step=max_step,
+            max_order=max_order, max_num_steps=500000,
+            eventsfn=events if event_directions else None, num_events=len(event_directions),
+        )
+        y = np.array(y0, dtype=float)
+        t = 0.0
+        hybrid.at_time(0.0, y)
+        samples.add(sample, np.zeros(1, dtype=np.int64), y[None, :], userdata)
+        samples.flush()  # a sink has a readable file from the start
+        next_index = 1
+        segments = 0
+        evaluations = 0
+        complete, message = True, "completed"
+        try:
+            while next_index < count:
+                segment_end = min(duration, hybrid.next_time(t))
+                stop = int(np.searchsorted(times, segment_end - 1e-12, side="left"))
+                inside = times[next_index:stop]
+                inside = inside[inside > t + 1e-12]
+                part_end = segment_end
+                if inside.size > MAX_SEGMENT_ROWS:  # solve the stretch in parts of bounded memory
+                    part_end = float(inside[MAX_SEGMENT_ROWS])
+                    inside = inside[:MAX_SEGMENT_ROWS]
+                tspan = np.concatenate(([t], inside, [part_end]))
+                result = solver.solve(tspan, y)
+                segments += 1
+                evaluations += int(result.nfev)
+                reached = np.asarray(result.t)
+                states = np.asarray(result.y)
+                # rows that are output times (the segment end is one only if it is on the output grid)
+                rows = np.flatnonzero(np.abs((reached / output_interval) - np.round(reached / output_interval)) < 1e-9)
+                rows = rows[(rows > 0) | (reached[rows] > t + 1e-12)]
+                rows = rows[np.round(reached[rows] / output_interval).astype(int) >= next_index]
+                if rows.size:
+                    indices = np.round(reached[rows] / output_interval).astype(np.int64)
+                    indices = indices[indices < count]
+                    samples.add(sample, indices, states[rows[: indices.size]], userdata)
+                    next_index = int(indices[-1]) + 1
+                t = float(reached[-1])
+                y = np.array(states[-1], dtype=float)
+                if not result.success:
+                    complete = False
+                    message = _diagnose(result, t, y, rhs, userdata, describe_state, atol)
+                    break
+                if result.status == ROOT_RETURN:
+                    for index in np.flatnonzero(np.asarray(result.i_events)[-1]):
+                        hybrid.at_event(int(index), t, y)
+                elif t >= segment_end - 1e-12 and segment_end < duration:
+                    hybrid.at_time(segment_end, y)
+                if progress is not None:
+                    progress(t)
+                if t >= duration - 1e-12:
+                    break
+                if hasattr(hybrid, "done") and hybrid.done(t, y):
+                    break
+        except KeyboardInterrupt:  # keep what was computed, marked incomplete
+            complete, message = False, f"interrupted by the user at t = {t:.6g} s"
+        except StopRun as stop:  # a kind ended the run (a derailment): keep what was computed
+            complete, message = False, str(stop)
     if hasattr(hybrid, "finish"):
         hybrid.finish(t, y)
     samples.flush()
@@ -250,6 +253,17 @@ def _solver(rhs, userdata, jacobian, sparsity, **options):
                      **options)
 
 
+def one_openmp_thread(sparsity):
+    """Where the sparse direct solver is used, OpenMP limited to one thread while it works.
+
+    SuperLU_MT factorises on the one thread it is given, but its OpenMP team keeps a thread per
+    core spinning at the barrier between factorisations: a second core busy for nothing (CPU
+    time 1.8 times the wall time for the flexible 3-D start-up), taken from the other test
+    processes or study workers on the machine.
+    """
+    return threadpool_limits(limits=1, user_api="openmp") if sparsity is not None else nullcontext()
+
+
 def warm_up(rhs, events, event_directions, jacobian, sample, userdata, size, output_columns,
             sparsity=None):
     """Call every compiled function once the way the integrator will (its own array types), on
@@ -259,10 +273,12 @@ def warm_up(rhs, events, event_directions, jacobian, sample, userdata, size, out
     if event_directions:
         events.terminal = [True] * len(event_directions)
         events.direction = list(event_directions)
-    solver = _solver(rhs, copies, jacobian, sparsity, max_num_steps=20,
-                     eventsfn=events if event_directions else None, num_events=len(event_directions))
-    y0 = np.zeros(size)
-    result = solver.solve(np.array([0.0, 1e-9, 2e-9]), y0)
+    with one_openmp_thread(sparsity):
+        solver = _solver(rhs, copies, jacobian, sparsity, max_num_steps=20,
+                         eventsfn=events if event_directions else None,
+                         num_events=len(event_directions))
+        y0 = np.zeros(size)
+        result = solver.solve(np.array([0.0, 1e-9, 2e-9]), y0)
     states = np.asarray(result.y) if np.size(result.y) else y0[None, :]
     sample(np.zeros(states.shape[0]), states, copies, np.zeros((states.shape[0], output_columns)), 0)
 

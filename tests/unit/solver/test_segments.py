@@ -10,6 +10,9 @@ Tolerances: rtol 1e-10 with atol 1e-12, so values agree to 1e-8 and the event ti
 """
 
 import math
+import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -137,3 +140,63 @@ def test_a_hybrid_that_is_done_ends_the_run_early():
     u = (np.array([1.0, 1.0]),)
     result = run_with(hybrid=Done(u), duration=5.0)
     assert result.complete and result.end_time == pytest.approx(1.0)
+
+
+THREADS_SCRIPT = '''
+import os, sys
+import numpy as np
+from locodyn.solver import segments
+
+def threads():
+    return len(os.listdir("/proc/self/task"))
+
+def rhs(t, y, dydt, u):  # y0' = -y0, y1' = y0 - y1: y1 = t e^-t from (1, 0)
+    dydt[0] = -y[0]
+    dydt[1] = y[0] - y[1]
+
+def jacobian(t, y, yp, J, u):
+    J[:] = 0.0
+    J[0, 0], J[1, 0], J[1, 1] = -1.0, 1.0, -1.0
+
+def sample(times, states, u, out, first):
+    out[first:first + len(times)] = states
+
+class Hybrid:
+    def next_time(self, t):
+        return np.inf
+    def at_time(self, t, y):
+        pass
+
+pattern = np.array([[True, False], [True, True]])
+u, y0 = (np.zeros(1),), np.array([1.0, 0.0])
+before = threads()
+if sys.argv[1] == "integrate":
+    result = segments.integrate(rhs, None, (), sample, u, y0, Hybrid(), 1.0, 0.1, 2, 1e-8,
+                                np.full(2, 1e-10), jacobian=jacobian, sparsity=pattern)
+    print(result.samples[-1][1])
+else:  # the same solver used without the limit
+    segments._solver(rhs, u, jacobian, pattern, rtol=1e-8, atol=1e-10).solve(np.array([0.0, 1.0]), y0)
+    print(0.0)
+print(threads() - before)
+'''
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc/self/task"), reason="counts threads in /proc")
+def test_the_sparse_solver_leaves_no_spinning_openmp_thread(tmp_path):
+    """SuperLU_MT's OpenMP team has a thread per core; with one factorising (nthreads = 1) the
+    others only spin at its barriers, a core kept busy. In a fresh process, integrate() with the
+    sparse solver starts no thread, and y1(1 s) = 1/e (rtol 1e-8); the same solver used outside
+    integrate() starts one on a machine with more than one core (the check can fail)."""
+    script = tmp_path / "threads.py"
+    script.write_text(THREADS_SCRIPT)
+
+    def run(mode):
+        out = subprocess.run([sys.executable, str(script), mode], capture_output=True, text=True,
+                             check=True).stdout.split()
+        return float(out[0]), int(out[1])
+
+    value, added = run("integrate")
+    assert value == pytest.approx(math.exp(-1.0), rel=1e-6)
+    assert added == 0
+    if (os.cpu_count() or 1) > 1:
+        assert run("without the limit")[1] >= 1
