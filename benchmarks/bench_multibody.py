@@ -1,10 +1,11 @@
 """Real-time factor of the 3-D multibody runs, where their time goes, compile time, memory and file size.
 
-Cases (each a built-in scenario, shortened to --seconds of simulated time):
-- the 3-D EU07 start-up on straight track with ORE B176 low irregularities, rigid drives;
-- the same with the flexible drive trains (drivetrain = "flexible");
+Cases (each a built-in scenario, shortened to its own simulated time or to --seconds):
+- the 3-D EU07 start-up on straight track with ORE B176 low irregularities, rigid drives (10 s:
+  the first second is standstill before the first notch, so a shorter run flatters the figure);
+- the same with the flexible drive trains (drivetrain = "flexible", 10 s);
 - Manchester vehicle 1 at 55 m/s on ORE B176 high track, with its transient creep and with the
-  steady creep option above 10 m/s.
+  steady creep option above 10 m/s (2 s each).
 
 Prints for each, after a warm-up run: state count, RHS / Jacobian / event calls, the real-time
 factor (simulated / integration wall time, best of --repeat), and the time per RHS, Jacobian and
@@ -28,12 +29,13 @@ import time
 
 import numpy as np
 
-CASES = (
-    ("EU07 3-D start-up, ORE low, rigid drives", "eu07-3d-startup", {}),
-    ("EU07 3-D start-up, ORE low, flexible drives", "eu07-3d-startup", {"drivetrain": "flexible"}),
-    ("Manchester 1, 55 m/s, ORE high", "manchester-1-straight", {}),
+CASES = (  # label, scenario, changes, simulated time [s]
+    ("EU07 3-D start-up, ORE low, rigid drives", "eu07-3d-startup", {}, 10.0),
+    ("EU07 3-D start-up, ORE low, flexible drives", "eu07-3d-startup", {"drivetrain": "flexible"},
+     10.0),
+    ("Manchester 1, 55 m/s, ORE high", "manchester-1-straight", {}, 2.0),
     ("Manchester 1, the same with steady creep above 10 m/s (an option)", "manchester-1-straight",
-     {"overrides": {"wheel_rail.steady_creep_speed": 10.0}}),
+     {"overrides": {"wheel_rail.steady_creep_speed": 10.0}}, 2.0),
 )
 
 
@@ -138,12 +140,13 @@ def cached_start(name: str) -> float:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seconds", type=float, default=2.0, help="simulated time per case [s]")
+    parser.add_argument("--seconds", type=float, default=None,
+                        help="simulated time of every case [s] (default: each case's own)")
     parser.add_argument("--repeat", type=int, default=2)
     parser.add_argument("--skip-compile", action="store_true", help="skip the empty-cache first run")
     args = parser.parse_args()
-    for label, name, changes in CASES:
-        bench_case(label, name, changes, args.seconds, args.repeat)
+    for label, name, changes, seconds in CASES:
+        bench_case(label, name, changes, args.seconds or seconds, args.repeat)
 
     for name in ("eu07-3d-startup", "manchester-1-straight"):
         print(f"cached start of `locodyn run {name}` (interpreter start, imports, assembly, cached "
