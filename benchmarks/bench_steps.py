@@ -9,9 +9,10 @@ tolerance scale (rtol |y| + atol), with the derivative of order q + 1 = 4 taken 
 difference over the last steps: the order-3 estimate of BDF's own error test, an indicator of
 which states the step control answers to, not CVODE's exact figure.
 
-Then the wall time split: the run's right-hand sides, Jacobians and event functions, each timed
-per call at the run's first state, and the rest, the integrator's own work (LU factorisation of
-the iteration matrix, triangular solves, step control).
+Then the wall time of an untraced run after a warm-up, split: its right-hand sides, Jacobians
+and event functions, each timed per call at the run's first state, and the rest, the
+integrator's own work (LU factorisation of the iteration matrix, triangular solves, step
+control).
 
 Usage: python benchmarks/bench_steps.py [--scenario NAME] [--seconds S] [--drivetrain rigid|flexible]
 """
@@ -109,8 +110,8 @@ def main() -> None:
     if args.drivetrain:
         data["drivetrain"] = args.drivetrain
     simulation = locodyn.build(data)
-    warm = integrate_simulation(simulation)
-    wall = warm.attrs["wall_time"]
+    integrate_simulation(simulation)  # warm-up
+    wall = integrate_simulation(simulation).attrs["wall_time"]
     result, times, states = traced_run(simulation)
     a = result.attrs
     steps = np.diff(np.concatenate(([0.0], times)))
