@@ -22,11 +22,10 @@ from __future__ import annotations
 import argparse
 import collections
 import re
-import tomllib
 
 import numpy as np
 
-from bench_multibody import per_call
+from bench_multibody import per_call, scenario
 
 ORDER = 3  # the error measure's order q: h^(q+1) times the divided difference of order q + 1
 NEAR = 3e-4  # [s] a step this close to a contact point's touch-down or lift-off is "near" one
@@ -102,14 +101,10 @@ def main() -> None:
     parser.add_argument("--drivetrain", choices=("rigid", "flexible"), default=None)
     args = parser.parse_args()
     import locodyn
-    from locodyn.scenario import builtin_scenarios
     from locodyn.simulation import integrate_simulation
 
-    data = tomllib.loads(builtin_scenarios()[args.scenario].read_text(encoding="utf-8"))
-    data["duration"] = args.seconds
-    if args.drivetrain:
-        data["drivetrain"] = args.drivetrain
-    simulation = locodyn.build(data)
+    changes = {"drivetrain": args.drivetrain} if args.drivetrain else {}
+    simulation = locodyn.build(scenario(args.scenario, args.seconds, changes))
     integrate_simulation(simulation)  # warm-up
     wall = integrate_simulation(simulation).attrs["wall_time"]
     result, times, states = traced_run(simulation)
